@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(vocalip VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx)
+# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist: keep only real paths.
+list(FILTER POCKETSPHINX_INCLUDE_DIRS EXCLUDE REGEX "^/usr/include/sphinxbase$")
+pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_library(MECAB_LIBRARY mecab REQUIRED)
+find_path(MECAB_INCLUDE_DIR mecab.h REQUIRED)
+
+# Where the acoustic model and dictionaries live on Debian; overridable at run time (see README).
+set(VOCALIP_POCKETSPHINX_MODEL_DIR "/usr/share/pocketsphinx/model/en-us" CACHE PATH "pocketsphinx-en-us model")
+set(VOCALIP_MECAB_DIC_DIR "/var/lib/mecab/dic/open-jtalk/naist-jdic" CACHE PATH "Open JTalk MeCab dictionary")
+set(VOCALIP_ESPEAK_DATA_DIR "" CACHE PATH "espeak-ng data (empty: library default)")
+
+# Phone tables and other data files are embedded into the library, so the installed tool needs no data dir.
+include(cmake/embed.cmake)
+file(GLOB VOCALIP_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/*/*.tsv)
+vocalip_embed(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp ${VOCALIP_DATA_FILES})
+
+# One folder per stage; every .cpp under src/ except the CLI is library code.
+file(GLOB_RECURSE VOCALIP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(vocalip_lib STATIC ${VOCALIP_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_data.cpp)
+set_target_properties(vocalip_lib PROPERTIES OUTPUT_NAME vocalip POSITION_INDEPENDENT_CODE ON)
+target_include_directories(vocalip_lib PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS})
+target_compile_options(vocalip_lib PRIVATE -Wall -Wextra)
+target_compile_definitions(vocalip_lib PRIVATE
+  VOCALIP_POCKETSPHINX_MODEL_DIR="${VOCALIP_POCKETSPHINX_MODEL_DIR}"
+  VOCALIP_MECAB_DIC_DIR="${VOCALIP_MECAB_DIC_DIR}"
+  VOCALIP_ESPEAK_DATA_DIR="${VOCALIP_ESPEAK_DATA_DIR}")
+target_link_libraries(vocalip_lib PUBLIC
+  PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK
+  nlohmann_json::nlohmann_json ${MECAB_LIBRARY})
+
+file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(vocalip ${VOCALIP_CLI_SOURCES})
+target_link_libraries(vocalip PRIVATE vocalip_lib CLI11::CLI11)
+target_compile_options(vocalip PRIVATE -Wall -Wextra)
+install(TARGETS vocalip vocalip_lib)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)
+
+# Bundled examples, made by the project itself: espeak-ng (English) and Open JTalk (Japanese) speak the
+# example texts at build time. No recorded speech is shipped.
+find_program(ESPEAK_NG espeak-ng REQUIRED)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/examples/hello.wav
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/examples
+  COMMAND ${ESPEAK_NG} -v en-us -s 150 -f ${CMAKE_SOURCE_DIR}/examples/hello.txt -w ${CMAKE_BINARY_DIR}/examples/hello.wav
+  DEPENDS ${CMAKE_SOURCE_DIR}/examples/hello.txt
+  COMMENT "Synthesising the bundled English example with espeak-ng")
+add_custom_target(examples ALL DEPENDS ${CMAKE_BINARY_DIR}/examples/hello.wav)

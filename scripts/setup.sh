@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package vocalip needs on a fresh machine, then configures and builds.
+#   scripts/setup.sh            install + build (Release)
+#   VOCALIP_SKIP_APT=1 ...      build only (packages already there)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake pkg-config git
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libsndfile1-dev libsamplerate0-dev
+  libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us pocketsphinx-testdata
+  libespeak-ng-dev espeak-ng-data espeak-ng
+  libmecab-dev mecab-utils open-jtalk-mecab-naist-jdic open-jtalk
+  libcli11-dev nlohmann-json3-dev
+  hts-voice-nitech-jp-atr503-m001
+  sox
+)
+
+if [ "${VOCALIP_SKIP_APT:-0}" != 1 ]; then
+  sudo=""
+  [ "$(id -u)" = 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  # Open JTalk's voice (hts-voice-nitech-jp-atr503-m001) is in Debian's contrib section.
+  if [ -f /etc/apt/sources.list.d/debian.sources ] && ! grep -q contrib /etc/apt/sources.list.d/debian.sources; then
+    $sudo sed -i 's/^Components: main$/Components: main contrib/' /etc/apt/sources.list.d/debian.sources
+  fi
+  if [ -f /etc/apt/sources.list ] && grep -qE '^deb .* main' /etc/apt/sources.list && ! grep -q contrib /etc/apt/sources.list; then
+    $sudo sed -i -E '/^deb / s/ main( |$)/ main contrib\1/' /etc/apt/sources.list
+  fi
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)"

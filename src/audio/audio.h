@@ -1,0 +1,25 @@
+#pragma once
+// Audio input: any file libsndfile reads (WAV, FLAC, OGG, ...), any rate and channel count, converted to
+// 16 kHz mono float samples for alignment.
+#include <filesystem>
+#include <vector>
+
+namespace vocalip {
+
+inline constexpr int kAlignSampleRate = 16000;
+
+struct Audio {
+  std::vector<float> samples;  // mono, in [-1, 1]
+  int sample_rate = kAlignSampleRate;
+  double duration() const { return sample_rate > 0 ? double(samples.size()) / sample_rate : 0; }
+};
+
+// Reads an audio file and converts it to 16 kHz mono. Throws Error with a one-line message for: missing
+// file, not audio, empty, silent, shorter than 0.1 s. Time and memory linear in the length.
+Audio load_audio(const std::filesystem::path& path);
+
+// Downmixes interleaved samples (channels >= 1) to mono and resamples to target_rate (libsamplerate).
+Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate,
+                        int target_rate = kAlignSampleRate);
+
+}  // namespace vocalip

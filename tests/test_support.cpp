@@ -1,0 +1,53 @@
+#include "test_support.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace vocalip::testing {
+
+std::filesystem::path shared_data() {
+  const char* env = std::getenv("VOCALIP_SHARED_DATA");
+  std::filesystem::path path = env && *env ? env : VOCALIP_SHARED_DATA_DEFAULT;
+  return std::filesystem::exists(path) ? path : std::filesystem::path();
+}
+
+TempDir::TempDir() {
+  std::random_device random;
+  path_ = std::filesystem::temp_directory_path() / ("vocalip-test-" + std::to_string(random()) + std::to_string(getpid()));
+  std::filesystem::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+void write_file(const std::filesystem::path& path, const std::string& contents) {
+  std::ofstream(path, std::ios::binary) << contents;
+}
+
+CommandResult run_cli(const std::string& args) {
+  TempDir dir;
+  std::string command = std::string("'") + VOCALIP_CLI_PATH + "' " + args + " >'" + (dir / "out").string() +
+                        "' 2>'" + (dir / "err").string() + "' </dev/null";
+  int status = std::system(command.c_str());
+  CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = read_file(dir / "out");
+  result.err = read_file(dir / "err");
+  return result;
+}
+
+}  // namespace vocalip::testing

@@ -1,0 +1,43 @@
+#pragma once
+// Helpers shared by the tests: where the shared real-data corpus is, temporary folders, running the CLI.
+#include <filesystem>
+#include <string>
+
+namespace vocalip::testing {
+
+// ../shared/data (or $VOCALIP_SHARED_DATA); empty path if it does not exist.
+std::filesystem::path shared_data();
+
+// Skips the current test with a clear message when shared data (or a sub-path of it) is absent.
+#define VOCALIP_REQUIRE_SHARED_DATA(sub)                                                        \
+  do {                                                                                          \
+    if (::vocalip::testing::shared_data().empty() ||                                            \
+        !std::filesystem::exists(::vocalip::testing::shared_data() / (sub)))                    \
+      GTEST_SKIP() << "shared data not found (" << (sub) << "); set VOCALIP_SHARED_DATA";       \
+  } while (0)
+
+// A fresh empty directory, removed when the object goes away.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs the vocalip CLI with the given argument string (shell syntax) and captures its output.
+CommandResult run_cli(const std::string& args);
+
+std::string read_file(const std::filesystem::path& path);
+void write_file(const std::filesystem::path& path, const std::string& contents);
+
+}  // namespace vocalip::testing
