@@ -1,0 +1,115 @@
+#include "core/espeak.h"
+
+#include <espeak-ng/speak_lib.h>
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+
+#include "core/error.h"
+
+namespace vocalip::espeak {
+
+namespace {
+
+// Separates phoneme names in espeak_TextToPhonemes output; a control character, so it can never be part of a
+// mnemonic (pause names such as "_:" already use '_').
+constexpr char kPhonemeSeparator = '\x1f';
+
+class Library {
+ public:
+  static Library& instance() {
+    static Library library;
+    return library;
+  }
+
+  // Locks the library for one call and selects the voice; throws Error if espeak-ng is unusable.
+  std::unique_lock<std::mutex> use(std::string_view voice) {
+    std::unique_lock lock(mutex_);
+    if (sample_rate_ <= 0)
+      throw Error("espeak-ng could not load its data; install espeak-ng-data or set ESPEAK_DATA_PATH");
+    if (voice != voice_) {
+      if (espeak_SetVoiceByName(std::string(voice).c_str()) != EE_OK)
+        throw Error("espeak-ng has no voice '" + std::string(voice) + "'; install espeak-ng-data");
+      voice_ = voice;
+    }
+    return lock;
+  }
+
+ private:
+  Library() {
+    const char* data_dir = VOCALIP_ESPEAK_DATA_DIR[0] ? VOCALIP_ESPEAK_DATA_DIR : nullptr;
+    // The legacy espeak_Initialize is the only entry point that can switch phoneme events on; with
+    // AUDIO_OUTPUT_SYNCHRONOUS it opens no audio device and espeak_Synth returns when synthesis is done.
+    sample_rate_ = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, data_dir,
+                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+    if (sample_rate_ > 0) espeak_SetSynthCallback(&Library::on_synthesis);
+  }
+
+  static int on_synthesis(short*, int, espeak_EVENT* events) {
+    for (espeak_EVENT* event = events; event->type != espeakEVENT_LIST_TERMINATED; ++event) {
+      auto* speech = static_cast<Speech*>(event->user_data);
+      if (speech == nullptr) continue;
+      double time = event->audio_position / 1000.0;
+      speech->end = std::max(speech->end, time);
+      if (event->type == espeakEVENT_PHONEME) {
+        std::string mnemonic(event->id.string, strnlen(event->id.string, sizeof event->id.string));
+        speech->phonemes.push_back({std::move(mnemonic), time, event->text_position});
+      }
+    }
+    return 0;  // keep synthesising
+  }
+
+  std::mutex mutex_;
+  int sample_rate_ = 0;
+  std::string voice_;
+};
+
+bool is_stress_mark(char c) { return c == '\'' || c == ',' || c == '%' || c == '='; }
+
+// Splits espeak_TextToPhonemes output (words separated by spaces, phonemes by kPhonemeSeparator).
+void append_mnemonics(std::string_view output, std::vector<std::string>& mnemonics) {
+  std::string current;
+  auto flush = [&] {
+    if (!current.empty() && !is_pause(current)) mnemonics.push_back(current);
+    current.clear();
+  };
+  for (char c : output) {
+    if (c == kPhonemeSeparator || c == ' ' || c == '\n')
+      flush();
+    else if (!is_stress_mark(c))
+      current += c;
+  }
+  flush();
+}
+
+}  // namespace
+
+bool is_pause(std::string_view mnemonic) { return !mnemonic.empty() && mnemonic.front() == '_'; }
+
+std::vector<std::string> text_to_phonemes(std::string_view text, std::string_view voice) {
+  std::string terminated(text);
+  auto lock = Library::instance().use(voice);
+  std::vector<std::string> mnemonics;
+  // espeak_TextToPhonemes translates one clause per call and advances the pointer; null at the end.
+  const void* position = terminated.c_str();
+  const int phoneme_mode = espeakPHONEMES_SHOW | (kPhonemeSeparator << 8);
+  while (position != nullptr) {
+    const char* output = espeak_TextToPhonemes(&position, espeakCHARS_UTF8, phoneme_mode);
+    if (output != nullptr) append_mnemonics(output, mnemonics);
+  }
+  return mnemonics;
+}
+
+Speech speak(std::string_view text, std::string_view voice) {
+  std::string terminated(text);
+  auto lock = Library::instance().use(voice);
+  Speech speech;
+  espeak_ERROR result = espeak_Synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0,
+                                     espeakCHARS_UTF8, nullptr, &speech);
+  if (result != EE_OK) throw Error("espeak-ng failed to speak the text; check that espeak-ng-data is installed");
+  if (!speech.phonemes.empty()) speech.end = std::max(speech.end, speech.phonemes.back().start);
+  return speech;
+}
+
+}  // namespace vocalip::espeak

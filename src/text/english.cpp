@@ -1,0 +1,192 @@
+#include "text/english.h"
+
+#include <array>
+#include <cstdint>
+#include <fstream>
+#include <unordered_map>
+
+#include "core/error.h"
+#include "core/espeak.h"
+#include "phones/phone_set.h"
+#include "text/english_normaliser.h"
+#include "text/espeak_to_arpabet.h"
+
+namespace vocalip {
+
+namespace {
+
+constexpr std::string_view kEspeakVoice = "en-us";  // the accent of the CMU dictionary
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+std::string read_whole_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in)
+    throw Error("cannot read the pronunciation dictionary " + path.string() +
+                "; install pocketsphinx-en-us or give a CMU-format dictionary");
+  std::string contents(static_cast<size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
+  return contents;
+}
+
+// ARPAbet phones are one or two letters, so a phone's name packs into a 16-bit code: a table indexed by it
+// turns a dictionary phone into its index in the phone set without hashing (135k entries load in one pass).
+uint16_t phone_code(std::string_view name) {
+  return name.size() == 1 ? uint8_t(name[0]) : uint16_t(uint8_t(name[0]) << 8 | uint8_t(name[1]));
+}
+
+// "OW1" -> "OW": cmudict's stress digits carry nothing the lips show.
+std::string_view without_stress(std::string_view phone) {
+  while (!phone.empty() && phone.back() >= '0' && phone.back() <= '9') phone.remove_suffix(1);
+  return phone;
+}
+
+// The pronunciation of a word with a possessive or contracted "'s" from its base's: "john's" ends in Z,
+// "pat's" in S, "alice's" in IH Z (the voicing and sibilance of the base's last phone decide).
+std::vector<std::string> with_apostrophe_s(std::vector<std::string> base) {
+  static const std::array<std::string_view, 6> sibilants = {"S", "Z", "SH", "ZH", "CH", "JH"};
+  static const std::array<std::string_view, 5> voiceless = {"P", "T", "K", "F", "TH"};
+  const std::string& last = base.back();
+  if (std::find(sibilants.begin(), sibilants.end(), last) != sibilants.end()) {
+    base.emplace_back("IH");
+    base.emplace_back("Z");
+  } else {
+    bool is_voiceless = std::find(voiceless.begin(), voiceless.end(), last) != voiceless.end();
+    base.emplace_back(is_voiceless ? "S" : "Z");
+  }
+  return base;
+}
+
+}  // namespace
+
+struct EnglishFrontEnd::Impl {
+  struct PhoneRange {
+    uint32_t begin = 0;
+    uint32_t size = 0;
+  };
+
+  std::string dictionary_text;  // the file as read; the index keys point into it
+  std::unordered_map<std::string_view, PhoneRange> pronunciations;
+  std::vector<uint8_t> phone_pool;  // every pronunciation's phones, as indices into phone_names
+  std::vector<std::string> phone_names;
+  EnglishNormaliser normaliser;
+
+  void load(const std::filesystem::path& path);
+  void add_entry(std::string_view line, int line_number, const std::array<uint8_t, 65536>& phone_index,
+                 const std::filesystem::path& path);
+  const PhoneRange* find(std::string_view word) const {
+    auto it = pronunciations.find(word);
+    return it == pronunciations.end() ? nullptr : &it->second;
+  }
+  std::vector<std::string> dictionary_phones(const PhoneRange& range) const {
+    std::vector<std::string> phones;
+    phones.reserve(range.size);
+    for (uint32_t k = 0; k < range.size; ++k) phones.push_back(phone_names[phone_pool[range.begin + k]]);
+    return phones;
+  }
+  std::vector<std::string> pronounce(const SpokenWord& word) const;
+};
+
+void EnglishFrontEnd::Impl::load(const std::filesystem::path& path) {
+  constexpr uint8_t kNoPhone = 0xFF;
+  std::array<uint8_t, 65536> phone_index;
+  phone_index.fill(kNoPhone);
+  for (const PhoneInfo& phone : phone_set(Language::English).phones()) {
+    if (phone.name == kPause) continue;
+    phone_index[phone_code(phone.name)] = uint8_t(phone_names.size());
+    phone_names.push_back(phone.name);
+  }
+
+  dictionary_text = read_whole_file(path);
+  pronunciations.reserve(dictionary_text.size() / 16);  // about one entry per 16 bytes of cmudict
+  phone_pool.reserve(dictionary_text.size() / 3);
+  std::string_view text = dictionary_text;
+  int line_number = 0;
+  for (size_t pos = 0; pos < text.size();) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    add_entry(text.substr(pos, end - pos), ++line_number, phone_index, path);
+    pos = end + 1;
+  }
+  if (pronunciations.empty())
+    throw Error("the pronunciation dictionary " + path.string() + " has no entries; give a CMU-format dictionary");
+}
+
+// One line "word PH PH ..." or "word(2) PH PH ...". Only a word's first pronunciation is kept: later variants
+// are alternatives for alignment, and the first is the common one.
+void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
+                                      const std::array<uint8_t, 65536>& phone_index,
+                                      const std::filesystem::path& path) {
+  if (line.empty() || line.starts_with(";;;")) return;
+  size_t word_end = 0;
+  while (word_end < line.size() && !is_space(line[word_end])) ++word_end;
+  if (word_end == 0) return;
+  // Keys point into dictionary_text; cmudict-0.7b writes words in capitals, so fold them in place.
+  char* word_chars = dictionary_text.data() + (line.data() - dictionary_text.data());
+  for (size_t k = 0; k < word_end; ++k)
+    if (word_chars[k] >= 'A' && word_chars[k] <= 'Z') word_chars[k] += 'a' - 'A';
+  std::string_view word = line.substr(0, word_end);
+  if (word.ends_with(')') && word.find('(') != std::string_view::npos) word = word.substr(0, word.find('('));
+  if (pronunciations.contains(word)) return;
+
+  PhoneRange range{uint32_t(phone_pool.size()), 0};
+  for (size_t pos = word_end; pos < line.size();) {
+    while (pos < line.size() && is_space(line[pos])) ++pos;
+    size_t start = pos;
+    while (pos < line.size() && !is_space(line[pos])) ++pos;
+    if (pos == start) break;
+    std::string_view phone = without_stress(line.substr(start, pos - start));
+    uint8_t index = phone.size() == 1 || phone.size() == 2 ? phone_index[phone_code(phone)] : 0xFF;
+    if (index == 0xFF)
+      throw Error(path.string() + " line " + std::to_string(line_number) + ": '" + std::string(phone) +
+                  "' is not an English phone (data/phones/en.tsv); give a CMU-format ARPAbet dictionary");
+    phone_pool.push_back(index);
+    ++range.size;
+  }
+  if (range.size > 0) pronunciations.emplace(word, range);
+}
+
+std::vector<std::string> EnglishFrontEnd::Impl::pronounce(const SpokenWord& word) const {
+  if (const auto* range = find(word.text)) return dictionary_phones(*range);
+  if (word.text.ends_with("'s")) {
+    if (const auto* base = find(std::string_view(word.text).substr(0, word.text.size() - 2)))
+      return with_apostrophe_s(dictionary_phones(*base));
+  }
+  // Names, coinages, foreign words: espeak-ng's letter-to-sound rules, from the spelling as written so that
+  // capitals ("NATO", "XYZ") read as it would read them.
+  return espeak_word_to_arpabet(espeak::text_to_phonemes(word.spelling, kEspeakVoice));
+}
+
+EnglishFrontEnd::EnglishFrontEnd(const std::filesystem::path& dictionary) : impl_(std::make_unique<Impl>()) {
+  impl_->load(dictionary);
+}
+
+EnglishFrontEnd::~EnglishFrontEnd() = default;
+EnglishFrontEnd::EnglishFrontEnd(EnglishFrontEnd&&) noexcept = default;
+EnglishFrontEnd& EnglishFrontEnd::operator=(EnglishFrontEnd&&) noexcept = default;
+
+std::filesystem::path EnglishFrontEnd::default_dictionary() {
+  return std::filesystem::path(VOCALIP_POCKETSPHINX_MODEL_DIR) / "cmudict-en-us.dict";
+}
+
+std::vector<std::string> EnglishFrontEnd::normalise(std::string_view text) const {
+  auto is_known = [this](std::string_view word) { return impl_->find(word) != nullptr; };
+  std::vector<std::string> words;
+  for (auto& word : impl_->normaliser.normalise(text, is_known)) words.push_back(std::move(word.text));
+  return words;
+}
+
+Transcript EnglishFrontEnd::read(std::string_view text) const {
+  auto is_known = [this](std::string_view word) { return impl_->find(word) != nullptr; };
+  Transcript transcript{Language::English, {}};
+  for (const SpokenWord& word : impl_->normaliser.normalise(text, is_known)) {
+    auto phones = impl_->pronounce(word);
+    if (!phones.empty()) transcript.words.push_back({word.text, std::move(phones)});  // unsayable: dropped
+  }
+  if (transcript.words.empty())
+    throw Error("the text has no English words to speak; give a transcript with at least one word");
+  return transcript;
+}
+
+}  // namespace vocalip
