@@ -119,9 +119,11 @@ SoundFile open_sound_file(const std::filesystem::path& path, SF_INFO& info) {
     throw Error("audio path is a folder, not a file: " + quoted(path));
   info = SF_INFO{};
   SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
-  if (!file)
-    throw Error("not an audio file that can be read: " + quoted(path) + " (" + sf_strerror(nullptr) +
-                "); use WAV, FLAC or OGG");
+  if (!file) {
+    std::string reason = sf_strerror(nullptr);
+    if (reason.ends_with('.')) reason.pop_back();  // the message goes inside parentheses
+    throw Error("not an audio file that can be read: " + quoted(path) + " (" + reason + "); use WAV, FLAC or OGG");
+  }
   return file;
 }
 
