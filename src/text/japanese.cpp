@@ -295,6 +295,7 @@ std::vector<std::string> split_features(std::string_view feature) {
 constexpr size_t kPartOfSpeech = 0;
 constexpr size_t kReading = 7;
 constexpr size_t kPronunciation = 8;
+constexpr size_t kAccent = 9;  // "nucleus/morae": the mora (1-based) where the pitch falls, 0 for none
 
 // What MeCab's dicrc must say for this dictionary; Debian's open-jtalk-mecab-naist-jdic ships none.
 constexpr std::string_view kDicrc =
@@ -348,14 +349,21 @@ MeCab::Model* load_model(const std::filesystem::path& dictionary_dir) {
   return model;
 }
 
-// One unit of the text as the front end sees it: a word with its katakana reading, a pause, or text
-// that has no reading.
+// One unit of the text as the front end sees it: a word with its katakana reading, a pause, a symbol
+// that is not spoken (brackets, quotes), or text that has no reading (a kanji the dictionary lacks).
 struct Token {
-  enum class Kind { Word, Pause, Unreadable };
+  enum class Kind { Word, Pause, Symbol, Unreadable };
   Kind kind = Kind::Word;
   std::string surface;
   std::string kana;
+  int accent_nucleus = 0;     // from the dictionary; Open JTalk keeps that mora voiced
+  bool keeps_voice = false;   // fillers are never devoiced
 };
+
+bool is_all_kana(std::string_view text) {
+  std::u32string codes = decode_utf8(text);
+  return !codes.empty() && std::all_of(codes.begin(), codes.end(), [](char32_t c) { return is_kana(c) || c == kDevoicingMark; });
+}
 
 // Reading of a surface the dictionary does not know: kana as written, digit runs as numbers, latin
 // letters spelled; nullopt if any other character is in it.
@@ -397,12 +405,14 @@ Token token_from_node(const MeCab::Node& node) {
   bool known = node.stat != MECAB_UNK_NODE && features.size() > kPronunciation && features[kPronunciation] != "*";
   if (surface.size() == 1 && pause_marks().count(surface[0])) {
     token.kind = Token::Kind::Pause;
-  } else if (known && features[kPartOfSpeech] != "記号") {
+  } else if (known && is_all_kana(features[kPronunciation])) {  // symbols too: Ｋ reads ケイ
     token.kana = features[kPronunciation];
-  } else if (known && features[kReading] != features[kPronunciation] && surface_reading(surface)) {
-    token.kana = features[kPronunciation];  // a symbol with a reading of its own, such as Ｋ (ケイ)
+    token.accent_nucleus = features.size() > kAccent ? std::atoi(features[kAccent].c_str()) : 0;
+    token.keeps_voice = features[kPartOfSpeech] == "フィラー";
   } else if (auto reading = surface_reading(surface); reading && !reading->empty()) {
     token.kana = *reading;
+  } else if (known && features[kPartOfSpeech] == "記号") {
+    token.kind = Token::Kind::Symbol;
   } else {
     token.kind = Token::Kind::Unreadable;
   }
@@ -479,22 +489,37 @@ std::vector<std::string> JapaneseFrontEnd::readings(std::string_view text) const
 
 namespace {
 
-const std::set<std::string, std::less<>>& voiceless_consonants() {
-  static const std::set<std::string, std::less<>> set = {"k", "ky", "s", "sh", "t", "ty", "ch", "ts", "h", "hy", "f", "p", "py"};
-  return set;
+// A phone of the utterance as devoicing sees it: the phone, and whether Open JTalk keeps it voiced.
+struct DevoicingPhone {
+  std::string* phone;
+  bool keeps_voice = false;
+};
+
+bool is_voiceless_consonant(std::string_view phone) {
+  static const std::set<std::string, std::less<>> voiceless = {"k", "ky", "s", "sh", "t", "ty", "ch", "ts", "h", "hy", "f", "p", "py"};
+  return voiceless.count(phone) > 0;
+}
+
+// Consonant pairs around an i or u that Open JTalk leaves voiced (a fricative before a like one).
+bool is_voicing_exception(std::string_view before, std::string_view after) {
+  static const std::set<std::pair<std::string_view, std::string_view>> pairs = {
+      {"s", "s"}, {"s", "sh"}, {"f", "f"}, {"f", "h"}, {"f", "hy"}, {"h", "f"}, {"h", "h"}, {"h", "hy"}};
+  return pairs.count({before, after}) > 0;
 }
 
 // Open JTalk's rule for vowels the dictionary does not mark: i and u between voiceless consonants lose
-// their voice, but never two morae in a row (the second keeps it). Pauses end a stretch.
-void devoice_between_voiceless(std::vector<std::string*>& phones) {
-  const auto& voiceless = voiceless_consonants();
+// their voice, except at the accent nucleus, in fillers, between like fricatives, and never two morae in
+// a row. A stretch ends at a pause.
+void devoice_between_voiceless(const std::vector<DevoicingPhone>& phones) {
   for (size_t i = 1; i + 1 < phones.size(); ++i) {
-    std::string& vowel = *phones[i];
-    if (vowel != "i" && vowel != "u") continue;
-    bool after_voiceless = voiceless.count(*phones[i - 1]) > 0;
-    bool before_voiceless = voiceless.count(*phones[i + 1]) > 0;
-    bool previous_mora_devoiced = i >= 2 && (*phones[i - 2] == "I" || *phones[i - 2] == "U");
-    if (after_voiceless && before_voiceless && !previous_mora_devoiced) vowel[0] = upper(vowel[0]);
+    std::string& vowel = *phones[i].phone;
+    if ((vowel != "i" && vowel != "u") || phones[i].keeps_voice) continue;
+    const std::string& before = *phones[i - 1].phone;
+    const std::string& after = *phones[i + 1].phone;
+    bool previous_mora_devoiced = i >= 2 && (*phones[i - 2].phone == "I" || *phones[i - 2].phone == "U");
+    if (is_voiceless_consonant(before) && is_voiceless_consonant(after) && !is_voicing_exception(before, after) &&
+        !previous_mora_devoiced)
+      vowel[0] = upper(vowel[0]);
   }
 }
 
@@ -502,6 +527,8 @@ void devoice_between_voiceless(std::vector<std::string*>& phones) {
 struct ReadWord {
   std::string surface;
   std::string kana;
+  int accent_nucleus = 0;
+  bool keeps_voice = false;
   bool after_break = false;
 };
 
@@ -510,6 +537,7 @@ std::vector<ReadWord> words_of(const std::vector<Token>& tokens, std::vector<std
   bool after_break = true;
   for (const Token& token : tokens) {
     if (token.kind == Token::Kind::Unreadable && notes) notes->push_back("dropped '" + token.surface + "': it has no Japanese reading");
+    if (token.kind == Token::Kind::Symbol) continue;
     if (token.kind != Token::Kind::Word) {
       after_break = true;
       continue;
@@ -520,10 +548,22 @@ std::vector<ReadWord> words_of(const std::vector<Token>& tokens, std::vector<std
       words.back().kana += token.kana;
       continue;
     }
-    words.push_back({token.surface, token.kana, after_break});
+    words.push_back({token.surface, token.kana, token.accent_nucleus, token.keeps_voice, after_break});
     after_break = false;
   }
   return words;
+}
+
+// The word's phones for devoicing, with the vowel of the accent nucleus (counted in morae: every vowel,
+// long vowels twice, N and cl) kept voiced.
+void append_for_devoicing(std::vector<DevoicingPhone>& stretch, std::vector<std::string>& phones, const ReadWord& word) {
+  int mora = 0;
+  for (std::string& phone : phones) {
+    bool vowel = is_short_vowel(phone) || phone.ends_with(":");
+    bool at_nucleus = vowel && mora + 1 == word.accent_nucleus;
+    stretch.push_back({&phone, word.keeps_voice || at_nucleus});
+    if (vowel || phone == "N" || phone == "cl") mora += phone.ends_with(":") ? 2 : 1;
+  }
 }
 
 }  // namespace
@@ -531,24 +571,23 @@ std::vector<ReadWord> words_of(const std::vector<Token>& tokens, std::vector<std
 Transcript JapaneseFrontEnd::read(std::string_view text, std::vector<std::string>* notes) const {
   Transcript transcript;
   transcript.language = Language::Japanese;
-  std::vector<ReadWord> words = words_of(impl_->tokens(text), notes);
-  std::vector<bool> after_break;
-  for (const ReadWord& word : words) {
+  std::vector<ReadWord> read_words;
+  for (ReadWord& word : words_of(impl_->tokens(text), notes)) {
     std::vector<std::string> phones = kana_to_phonemes(word.kana);
     if (phones.empty()) continue;  // only a ー with nothing to lengthen
     transcript.words.push_back({word.surface, std::move(phones)});
-    after_break.push_back(word.after_break);
+    read_words.push_back(std::move(word));
   }
   if (transcript.words.empty())
     throw Error("no Japanese words to read in \"" + std::string(text) + "\"; give the transcript in kana or kanji");
   // Devoicing depends on the neighbours across word boundaries, up to a pause.
-  std::vector<std::string*> stretch;
+  std::vector<DevoicingPhone> stretch;
   for (size_t w = 0; w < transcript.words.size(); ++w) {
-    if (after_break[w]) {
+    if (read_words[w].after_break) {
       devoice_between_voiceless(stretch);
       stretch.clear();
     }
-    for (std::string& phone : transcript.words[w].phones) stretch.push_back(&phone);
+    append_for_devoicing(stretch, transcript.words[w].phones, read_words[w]);
   }
   devoice_between_voiceless(stretch);
   return transcript;
