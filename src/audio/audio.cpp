@@ -53,7 +53,9 @@ class StreamingResampler {
     SRC_DATA data{};
     data.src_ratio = ratio_;
     data.end_of_input = end_of_input ? 1 : 0;
-    data.data_in = input.data();
+    // libsamplerate ignores a flush whose input pointer is null, even with no input frames.
+    static constexpr float kNoInput = 0;
+    data.data_in = input.empty() ? &kNoInput : input.data();
     data.input_frames = long(input.size());
     // At the end, keep calling until the converter has drained the samples it still holds.
     while (true) {
@@ -152,14 +154,15 @@ Audio load_audio(const std::filesystem::path& path) {
   StreamingResampler resampler(info.samplerate, kAlignSampleRate);
   std::vector<float> interleaved(size_t(kReadBlockFrames) * info.channels);
   std::vector<float> mono;
+  // Read until the reader returns nothing: some decoders return short blocks before the end.
   while (true) {
     sf_count_t frames = sf_readf_float(file.get(), interleaved.data(), kReadBlockFrames);
     if (frames < 0) throw Error("cannot read audio file " + quoted(path) + ": " + sf_strerror(file.get()));
+    if (frames == 0) break;
     downmix(std::span(interleaved.data(), size_t(frames) * info.channels), info.channels, mono);
-    bool end_of_input = frames < kReadBlockFrames;
-    resampler.push(mono, end_of_input, audio.samples);
-    if (end_of_input) break;
+    resampler.push(mono, false, audio.samples);
   }
+  resampler.push({}, true, audio.samples);
   clamp_to_full_scale(audio.samples);
   check_usable(audio, path);
   return audio;

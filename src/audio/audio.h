@@ -14,11 +14,14 @@ struct Audio {
   double duration() const { return sample_rate > 0 ? double(samples.size()) / sample_rate : 0; }
 };
 
-// Reads an audio file and converts it to 16 kHz mono. Throws Error with a one-line message for: missing
-// file, not audio, empty, silent, shorter than 0.1 s. Time and memory linear in the length.
+// Reads an audio file and converts it to 16 kHz mono: channels are averaged, other rates resampled
+// (libsamplerate, medium-quality sinc, flat to 7.2 kHz). Read and resampled block by block, so time and
+// memory are linear in the length; 16 kHz input passes through unchanged. Throws Error with a one-line
+// message naming the path for: missing file, not audio, empty, shorter than 0.1 s, silent (peak < 1e-4).
 Audio load_audio(const std::filesystem::path& path);
 
 // Downmixes interleaved samples (channels >= 1) to mono and resamples to target_rate (libsamplerate).
+// Throws Error for channels < 1, rates < 1, or a sample count that is not whole frames.
 Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate,
                         int target_rate = kAlignSampleRate);
 
