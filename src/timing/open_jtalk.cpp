@@ -153,7 +153,10 @@ TraceResult run_open_jtalk(std::string_view line, const ResolvedPaths& paths, co
   std::ofstream(folder / "text.txt", std::ios::binary) << line << "\n";
   std::vector<std::string> args = {paths.program.string(), "-x", paths.dictionary.string(), "-m", paths.voice.string(),
                                    "-ot", (folder / "trace.txt").string()};
+  // Phone durations are decided in frames by the duration model, whatever the sampling rate; speech
+  // generated at 8 kHz with the same 5 ms frame (40 samples) has identical labels in a third of the time.
   if (wav) args.insert(args.end(), {"-ow", wav->string()});
+  else args.insert(args.end(), {"-s", "8000", "-p", "40"});
   args.push_back((folder / "text.txt").string());
   int status = run_program(args, folder / "stderr.txt");
   if (status != 0)
