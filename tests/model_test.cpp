@@ -309,7 +309,13 @@ TEST(GridCorpus, WordAlignmentGivesAPhoneTimeline) {
   EXPECT_DOUBLE_EQ(s.back().end, 2.98);
   EXPECT_EQ(u.lips.frames.size(), 75u);
   EXPECT_NE(error_of([] { parse_grid_alignment("0 100 sil\n100 x bin\n", "x.align"); }).find("x.align line 2"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_grid_alignment("0 100 qwxzv\n", "x.align"); }).find("qwxzv"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid_alignment("0 100\n", "x.align"); }).find("x.align line 1"), std::string::npos);
+  auto words = parse_grid_alignment("0 2500 sil\n2500 5000 a\n5000 7500 zero\n", "x.align");
+  ASSERT_EQ(words.size(), 3u);
+  EXPECT_TRUE(words[0].phones.empty());
+  EXPECT_EQ(words[1].phones, (std::vector<std::string>{"EY"}));  // GRID's "a" is the letter
+  EXPECT_EQ(words[2].phones, (std::vector<std::string>{"Z", "IH", "R", "OW"}));
+  EXPECT_DOUBLE_EQ(words[2].start, 0.2);
 }
 
 std::vector<TrainingUtterance> grid_training(size_t every) {
@@ -364,6 +370,7 @@ TEST(GridTraining, TheTrainingSplitCoversTheValidationSentencesInAFewMegabytes) 
   UnitModel model = train_model(grid_training(1));
   const std::string bytes = serialize_model(model);
   EXPECT_LE(bytes.size(), 4u << 20);
+  EXPECT_EQ(serialize_model(train_model(grid_training(1))), bytes);  // retraining is byte-identical
   std::cout << "model file: " << bytes.size() << " bytes\n" << model_info(model);
   // Every vowel of the held-out sentences finds units, and most keys find their own.
   size_t spans = 0, exact = 0;

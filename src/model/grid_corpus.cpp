@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/tsv.h"
+#include "text/english.h"
 
 namespace vocalip {
 namespace {
@@ -19,29 +20,15 @@ std::string read_text(const std::filesystem::path& path, std::string_view what) 
   return buffer.str();
 }
 
-// GRID's only "a" is the letter (the grammar has no article), which the CMU dictionary lists second.
+// GRID's only "a" is the letter (the grammar has no article); the dictionary's first reading is the article.
 const std::map<std::string, std::vector<std::string>, std::less<>> kGridPronunciations = {{"a", {"EY"}}};
-
-// The CMU dictionary of pocketsphinx-en-us (first pronunciation of each word), read once.
-const std::map<std::string, std::vector<std::string>, std::less<>>& cmu_dictionary() {
-  static const auto dictionary = [] {
-    const std::filesystem::path path = std::filesystem::path(VOCALIP_POCKETSPHINX_MODEL_DIR) / "cmudict-en-us.dict";
-    std::map<std::string, std::vector<std::string>, std::less<>> words;
-    std::istringstream in(read_text(path, "CMU dictionary (install pocketsphinx-en-us)"));
-    for (std::string line; std::getline(in, line);) {
-      auto fields = split_words(line);
-      if (fields.size() < 2 || fields[0].find('(') != std::string::npos) continue;  // "word(2)": a variant
-      words.emplace(fields[0], std::vector<std::string>(fields.begin() + 1, fields.end()));
-    }
-    return words;
-  }();
-  return dictionary;
-}
 
 std::vector<std::string> pronounce(const std::string& word) {
   if (auto it = kGridPronunciations.find(word); it != kGridPronunciations.end()) return it->second;
-  if (auto it = cmu_dictionary().find(word); it != cmu_dictionary().end()) return it->second;
-  return {};
+  static const EnglishFrontEnd front_end;
+  Transcript transcript = front_end.read(word);
+  if (transcript.words.size() != 1) return {};
+  return transcript.words.front().phones;
 }
 
 }  // namespace
@@ -97,7 +84,7 @@ std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_v
     word.text = fields[2];
     if (word.text != "sil" && word.text != "sp") {
       word.phones = pronounce(word.text);
-      if (word.phones.empty()) fail("word '" + word.text + "' is not in the CMU dictionary");
+      if (word.phones.empty()) fail("word '" + word.text + "' does not read as one English word");
     }
     words.push_back(std::move(word));
   }

@@ -32,7 +32,7 @@ struct GridUtteranceId {
 std::vector<GridUtteranceId> grid_utterances(const std::filesystem::path& grid_dir, GridSplit split);
 
 // A GRID word alignment (`start end word` in 1/25000 s; sil and sp are pauses) with each word's phones from
-// the CMU dictionary of pocketsphinx-en-us. Throws Error with the line for malformed input or unknown words.
+// the English front end (text/english.h). Throws Error with the line for malformed input.
 std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_view source_name);
 
 // Lips (gaps bridged) and a phone timeline from the word alignment (timeline_from_word_alignment: the
