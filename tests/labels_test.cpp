@@ -525,7 +525,14 @@ TEST(LabelFiles, ReadOnlyFolderIsAnError) {
     chmod((dir / "locked").c_str(), 0755);
     GTEST_SKIP() << "running with permissions that ignore a read-only folder (root)";
   }
-  EXPECT_THROW(write_labels(english_hello(), dir / "locked" / "out.lab"), Error);
+  try {
+    write_labels(english_hello(), dir / "locked" / "out.lab");
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& error) {
+    std::string message = error.what();
+    EXPECT_NE(message.find("cannot write to folder"), std::string::npos) << message;
+    EXPECT_NE(message.find("locked"), std::string::npos) << message;
+  }
   chmod((dir / "locked").c_str(), 0755);
   EXPECT_TRUE(std::filesystem::is_empty(dir / "locked"));
 }

@@ -50,7 +50,10 @@ class TemporaryFile {
     std::random_device random;
     std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : ".";
     for (int attempt = 0; attempt < 100 && descriptor_ < 0; ++attempt) {
-      path_ = folder / ("." + target.filename().string() + ".tmp-" + std::to_string(random()));
+      std::string hidden_name = ".";  // appended piecewise: GCC 12 warns falsely on "." + std::string
+      hidden_name += target.filename().string();
+      hidden_name += ".tmp-" + std::to_string(random());
+      path_ = folder / hidden_name;
       descriptor_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
       if (descriptor_ < 0 && errno != EEXIST)
         throw Error("cannot write to folder " + quoted(folder) + " (" + std::strerror(errno) +
