@@ -18,12 +18,10 @@ struct LipFrame {
   double face_scale = 1;    // interocular distance in the same unit as the lips (1 for pre-normalised data)
   bool valid = false;       // false: tracking failed, the values mean nothing
   bool bridged = false;     // valid only because bridge_short_gaps() interpolated it
-  bool operator==(const LipFrame&) const = default;
 };
 
 struct LipTrack {
   std::vector<LipFrame> frames;  // strictly increasing time
-  bool operator==(const LipTrack&) const = default;
 };
 
 enum class LipTrackFormat { Grid, Plain, OpenFace };

@@ -218,16 +218,20 @@ double trajectory_distance(const Unit& a, const Unit& b) {
 // Up to k representatives of a pool: greedy facility location (each step adds the instance that most reduces
 // the weighted sum of every member's distance to its nearest pick), starting from the medoid. Deterministic:
 // ties go to the earlier member. Returns positions in `pool`, in pool order.
+// Pools beyond kMaxSelectionPool are thinned to every s-th member first, so the distance matrix stays small
+// (quadratic memory) however large the corpus.
+constexpr size_t kMaxSelectionPool = 2000;
+
 std::vector<size_t> pick_representatives(const std::vector<const Unit*>& pool, const std::vector<double>& weight, size_t k) {
-  const size_t n = pool.size();
-  std::vector<size_t> picks;
-  if (n <= k) {
-    for (size_t i = 0; i < n; ++i) picks.push_back(i);
-    return picks;
-  }
+  std::vector<size_t> members;
+  const size_t stride = (pool.size() + kMaxSelectionPool - 1) / kMaxSelectionPool;
+  for (size_t i = 0; i < pool.size(); i += std::max<size_t>(stride, 1)) members.push_back(i);
+  const size_t n = members.size();
+  if (n <= k) return members;
   std::vector<double> distance(n * n, 0);
   for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) distance[i * n + j] = distance[j * n + i] = trajectory_distance(*pool[i], *pool[j]);
+    for (size_t j = i + 1; j < n; ++j)
+      distance[i * n + j] = distance[j * n + i] = trajectory_distance(*pool[members[i]], *pool[members[j]]);
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
   std::vector<bool> chosen(n, false);
   for (size_t step = 0; step < k; ++step) {
@@ -236,14 +240,15 @@ std::vector<size_t> pick_representatives(const std::vector<const Unit*>& pool, c
     for (size_t c = 0; c < n; ++c) {
       if (chosen[c]) continue;
       double cost = 0;
-      for (size_t i = 0; i < n; ++i) cost += weight[i] * std::min(nearest[i], distance[i * n + c]);
+      for (size_t i = 0; i < n; ++i) cost += weight[members[i]] * std::min(nearest[i], distance[i * n + c]);
       if (cost < best_cost) best_cost = cost, best = c;
     }
     chosen[best] = true;
     for (size_t i = 0; i < n; ++i) nearest[i] = std::min(nearest[i], distance[i * n + best]);
   }
+  std::vector<size_t> picks;
   for (size_t i = 0; i < n; ++i)
-    if (chosen[i]) picks.push_back(i);
+    if (chosen[i]) picks.push_back(members[i]);
   return picks;
 }
 
