@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "core/error.h"
+#include "core/espeak.h"
 #include "phones/phone_set.h"
+#include "text/espeak_to_arpabet.h"
 #include "test_support.h"
 
 namespace vocalip {
@@ -201,6 +204,19 @@ TEST(EnglishRead, IsThreadSafe) {
     });
   for (auto& thread : threads) thread.join();
   EXPECT_EQ(mismatches, std::vector<int>(4, 0));
+}
+
+TEST(EspeakToArpabet, CoversTheMnemonicsEspeakUses) {
+  // Words that between them use every mnemonic espeak-ng's en-us voice produced for the 126k cmudict words.
+  const char* const text =
+      "aardvark aeroscience abasia deshler achenbach aix-en-provence 'twas caf\u00E9 na\u00EFve "
+      "Ang\u00F6str\u00F6m M\u00FCller albritton abbreviate utah's abhorrence accuride aaron tolkien wii "
+      "denouement middle-of-the-road acreage aberrational abbotstown mishler church judge thing this measure "
+      "sing bought boat boot book bird bait bite boy cow cat cut cot bet bit beat fire near yes hello";
+  std::set<std::string> unknown;
+  for (const auto& mnemonic : espeak::text_to_phonemes(text, "en-us"))
+    if (arpabet_for_espeak(mnemonic) == nullptr) unknown.insert(mnemonic);
+  EXPECT_TRUE(unknown.empty()) << "not in data/text/espeak_to_arpabet.tsv: " << ::testing::PrintToString(unknown);
 }
 
 TEST(EnglishDictionary, ReadsCmudictStyleFiles) {

@@ -1,9 +1,10 @@
 #include "text/english.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <fstream>
-#include <unordered_map>
+#include <utility>
 
 #include "core/error.h"
 #include "core/espeak.h"
@@ -58,16 +59,59 @@ std::vector<std::string> with_apostrophe_s(std::vector<std::string> base) {
   return base;
 }
 
-}  // namespace
-
-struct EnglishFrontEnd::Impl {
+// Word -> pronunciation: a sorted array of string_views into the dictionary text, searched by bisection.
+// cmudict is already in byte order, so loading it appends sequentially (no hashing, no allocation per
+// entry; hash-table inserts into 135k nodes took three times as long, all cache misses).
+class PronunciationIndex {
+ public:
   struct PhoneRange {
-    uint32_t begin = 0;
+    uint32_t begin = 0;  // into the phone pool
     uint32_t size = 0;
   };
 
+  void reserve(size_t entries) { entries_.reserve(entries); }
+  size_t size() const { return entries_.size(); }
+
+  // Words may come in any order; a word's first pronunciation wins over later ones.
+  void add(std::string_view word, PhoneRange range) {
+    if (!entries_.empty() && word <= entries_.back().word) {
+      if (word == entries_.back().word) return;
+      sorted_ = false;
+    }
+    entries_.push_back({word, range});
+  }
+
+  // Call once all words are added.
+  void finish() {
+    if (sorted_) return;
+    std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.word < b.word; });
+    auto same_word = [](const Entry& a, const Entry& b) { return a.word == b.word; };
+    entries_.erase(std::unique(entries_.begin(), entries_.end(), same_word), entries_.end());
+    sorted_ = true;
+  }
+
+  const PhoneRange* find(std::string_view word) const {
+    auto it = std::lower_bound(entries_.begin(), entries_.end(), word,
+                               [](const Entry& entry, std::string_view key) { return entry.word < key; });
+    return it != entries_.end() && it->word == word ? &it->range : nullptr;
+  }
+
+ private:
+  struct Entry {
+    std::string_view word;
+    PhoneRange range;
+  };
+  std::vector<Entry> entries_;
+  bool sorted_ = true;
+};
+
+}  // namespace
+
+struct EnglishFrontEnd::Impl {
+  using PhoneRange = PronunciationIndex::PhoneRange;
+
   std::string dictionary_text;  // the file as read; the index keys point into it
-  std::unordered_map<std::string_view, PhoneRange> pronunciations;
+  PronunciationIndex pronunciations;
   std::vector<uint8_t> phone_pool;  // every pronunciation's phones, as indices into phone_names
   std::vector<std::string> phone_names;
   EnglishNormaliser normaliser;
@@ -75,10 +119,7 @@ struct EnglishFrontEnd::Impl {
   void load(const std::filesystem::path& path);
   void add_entry(std::string_view line, int line_number, const std::array<uint8_t, 65536>& phone_index,
                  const std::filesystem::path& path);
-  const PhoneRange* find(std::string_view word) const {
-    auto it = pronunciations.find(word);
-    return it == pronunciations.end() ? nullptr : &it->second;
-  }
+  const PhoneRange* find(std::string_view word) const { return pronunciations.find(word); }
   std::vector<std::string> dictionary_phones(const PhoneRange& range) const {
     std::vector<std::string> phones;
     phones.reserve(range.size);
@@ -99,7 +140,7 @@ void EnglishFrontEnd::Impl::load(const std::filesystem::path& path) {
   }
 
   dictionary_text = read_whole_file(path);
-  pronunciations.reserve(dictionary_text.size() / 16);  // about one entry per 16 bytes of cmudict
+  pronunciations.reserve(dictionary_text.size() / 24);  // cmudict lines average 24 bytes
   phone_pool.reserve(dictionary_text.size() / 3);
   std::string_view text = dictionary_text;
   int line_number = 0;
@@ -109,12 +150,13 @@ void EnglishFrontEnd::Impl::load(const std::filesystem::path& path) {
     add_entry(text.substr(pos, end - pos), ++line_number, phone_index, path);
     pos = end + 1;
   }
-  if (pronunciations.empty())
+  pronunciations.finish();
+  if (pronunciations.size() == 0)
     throw Error("the pronunciation dictionary " + path.string() + " has no entries; give a CMU-format dictionary");
 }
 
-// One line "word PH PH ..." or "word(2) PH PH ...". Only a word's first pronunciation is kept: later variants
-// are alternatives for alignment, and the first is the common one.
+// One line "word PH PH ..." or "word(2) PH PH ...". Only a word's first pronunciation is kept: the numbered
+// variants are alternatives, and the first is the common one.
 void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
                                       const std::array<uint8_t, 65536>& phone_index,
                                       const std::filesystem::path& path) {
@@ -127,8 +169,7 @@ void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
   for (size_t k = 0; k < word_end; ++k)
     if (word_chars[k] >= 'A' && word_chars[k] <= 'Z') word_chars[k] += 'a' - 'A';
   std::string_view word = line.substr(0, word_end);
-  if (word.ends_with(')') && word.find('(') != std::string_view::npos) word = word.substr(0, word.find('('));
-  if (pronunciations.contains(word)) return;
+  if (word.ends_with(')')) return;  // "word(2)": a later variant
 
   PhoneRange range{uint32_t(phone_pool.size()), 0};
   for (size_t pos = word_end; pos < line.size();) {
@@ -144,7 +185,7 @@ void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
     phone_pool.push_back(index);
     ++range.size;
   }
-  if (range.size > 0) pronunciations.emplace(word, range);
+  if (range.size > 0) pronunciations.add(word, range);
 }
 
 std::vector<std::string> EnglishFrontEnd::Impl::pronounce(const SpokenWord& word) const {
