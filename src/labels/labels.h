@@ -8,8 +8,9 @@
 // - English phones may be lower case and carry stress digits (MFA writes AH0); TIMIT/Festival extras map to
 //   their CMU ARPAbet equal (ax -> AH, axr -> ER, ix -> IH, dx -> D, ...). Japanese phones are the Open JTalk
 //   set; Julius's q (geminate closure) reads as cl.
-// - Without a language in the file (JSON has one), it is guessed from the phones: Japanese phones are lower
-//   case vowels and consonants plus N and cl, English ones are ARPAbet.
+// - Without a language in the file (JSON has one), it is the language whose phone set reads more of the
+//   labels (Japanese vowels are a i u e o, English ones ARPAbet). A tie means only consonants both sets
+//   share (k s t n ...): English, unless N stands among lower-case phones, as only Japanese writes it.
 // - Gaps between segments of up to 1 ms (rounding) are closed; longer gaps are filled with "sil", so a read
 //   timeline covers its span without holes. Overlaps of up to 1 ms are clamped; longer ones are errors.
 //
