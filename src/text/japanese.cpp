@@ -311,12 +311,20 @@ constexpr std::string_view kDicrc =
 class PrivateDictionaryDir {
  public:
   explicit PrivateDictionaryDir(const std::filesystem::path& dictionary_dir) {
-    std::string pattern = (std::filesystem::temp_directory_path() / "vocalip-mecab-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw Error("cannot create a temporary folder in " + std::filesystem::temp_directory_path().string() + "; check TMPDIR");
+    std::error_code no_temp;
+    std::filesystem::path temp = std::filesystem::temp_directory_path(no_temp);
+    std::string pattern = (temp / "vocalip-mecab-XXXXXX").string();
+    if (no_temp || !mkdtemp(pattern.data())) throw Error("cannot create a temporary folder (TMPDIR: '" + temp.string() + "'); set TMPDIR to a writable folder");
     path_ = pattern;
+    std::error_code failed;
     for (const char* name : {"sys.dic", "unk.dic", "matrix.bin", "char.bin"})
-      std::filesystem::create_symlink(std::filesystem::absolute(dictionary_dir / name), path_ / name);
-    std::ofstream(path_ / "dicrc") << kDicrc;
+      if (!failed) std::filesystem::create_symlink(std::filesystem::absolute(dictionary_dir / name), path_ / name, failed);
+    std::ofstream rc(path_ / "dicrc");
+    rc << kDicrc;
+    if (failed || !rc.flush()) {
+      std::filesystem::remove_all(path_, failed);
+      throw Error("cannot prepare the MeCab dictionary in " + path_.parent_path().string() + "; check that TMPDIR is writable");
+    }
   }
   ~PrivateDictionaryDir() {
     std::error_code ignored;

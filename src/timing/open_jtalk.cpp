@@ -60,8 +60,10 @@ void require_available(const ResolvedPaths& paths) {
 class TempFolder {
  public:
   TempFolder() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "vocalip-ojt-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw Error("cannot create a temporary folder in " + std::filesystem::temp_directory_path().string() + "; check TMPDIR");
+    std::error_code no_temp;
+    std::filesystem::path temp = std::filesystem::temp_directory_path(no_temp);
+    std::string pattern = (temp / "vocalip-ojt-XXXXXX").string();
+    if (no_temp || !mkdtemp(pattern.data())) throw Error("cannot create a temporary folder (TMPDIR: '" + temp.string() + "'); set TMPDIR to a writable folder");
     path_ = pattern;
   }
   ~TempFolder() {
