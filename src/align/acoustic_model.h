@@ -1,0 +1,96 @@
+#pragma once
+// Private to align/: the pocketsphinx-en-us acoustic model as the aligner needs it. PocketSphinx computes the
+// features and the senone scores (acmod); the model definition (which senones and transition matrix a
+// triphone uses) and the transition matrices are read here from the model files, so the aligner can run its
+// own Viterbi search over exactly the graph it builds (context-dependent phones across words, optional
+// pauses) without depending on PocketSphinx's internal structures.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vocalip::align {
+
+// Sphinx word positions of a phone, in the model's numbering.
+enum class WordPosition { Internal = 0, Begin = 1, End = 2, Single = 3 };
+
+// Senone scores are costs (negated log-likelihoods) in these units; transition costs use the same units.
+inline constexpr double kScoreUnitNats = 1024 * 9.9995000333e-05;  // 2^SENSCR_SHIFT * ln(1.0001)
+
+// One 3-state left-to-right phone HMM: the senone of each state and the costs of staying in a state and of
+// moving on (the last state's "move on" leaves the phone).
+struct PhoneHmm {
+  std::array<int, 3> senones{};
+  std::array<float, 3> stay_cost{};
+  std::array<float, 3> advance_cost{};
+};
+
+inline constexpr double kFrameSeconds = 0.010;  // the model's frame shift (feat.params: -frate 100)
+
+class AcousticModel {
+ public:
+  explicit AcousticModel(const std::filesystem::path& model_dir);  // throws Error
+  ~AcousticModel();
+  AcousticModel(const AcousticModel&) = delete;
+  AcousticModel& operator=(const AcousticModel&) = delete;
+
+  // Context-independent phone id of an acoustic phone name ("AA", "SIL"), or -1.
+  int phone_id(std::string_view name) const;
+  int silence_id() const { return silence_id_; }
+  bool is_filler(int phone) const { return filler_[phone]; }
+
+  // The HMM of base phone in context; backs off to other word positions, then to the context-independent
+  // phone, when the model has no such triphone. Fillers (SIL, noise) have no context.
+  PhoneHmm hmm(int base, int left, int right, WordPosition position) const;
+
+  int senone_count() const { return senone_count_; }
+  // Senones 0 .. this-1 are those of the context-independent phones (every phone and silence, 3 each).
+  int context_independent_senones() const { return context_independent_senones_; }
+
+  // Computes features for samples (16 kHz mono, one utterance: cepstral mean normalisation over the whole
+  // stretch, as the model was trained), then for each 10 ms frame: asks wanted() which senones the caller
+  // needs, and calls on_frame with the senone costs (indexed by senone; lower is better; only the wanted
+  // ones are meaningful, and they are relative to the best of them). Returns the number of frames.
+  int score(std::span<const float> samples, const std::function<const std::vector<int>&()>& wanted,
+            const std::function<void(const std::int16_t*)>& on_frame);
+
+  // Seconds from a frame's start to the centre of its analysis window: the time a frame "means".
+  double window_centre_offset() const { return window_centre_offset_; }
+
+ private:
+  struct Pocketsphinx;
+  void start_pocketsphinx(const std::filesystem::path& dir, bool all_senones);
+  bool can_select_senones();
+  void read_model_definition(const std::filesystem::path& path);
+  void read_transition_matrices(const std::filesystem::path& path);
+  int find_phone(int base, int left, int right, WordPosition position) const;
+  PhoneHmm hmm_of(int phone) const;
+
+  std::unique_ptr<Pocketsphinx> pocketsphinx_;
+  int silence_id_ = -1;
+  int senone_count_ = 0;
+  int context_independent_senones_ = 0;
+  bool select_senones_ = false;  // PocketSphinx computes only the wanted senones (else all of them)
+  int emitting_states_ = 0;
+  double window_centre_offset_ = 0;
+  std::map<std::string, int, std::less<>> phone_ids_;
+  std::vector<bool> filler_;
+  struct TreeNode {
+    std::int16_t context;
+    std::int16_t children;
+    std::int32_t first_child_or_phone;
+  };
+  std::vector<TreeNode> context_tree_;
+  std::vector<int> phone_senone_sequence_;  // per phone id
+  std::vector<int> phone_transition_matrix_;
+  std::vector<std::uint16_t> senone_sequences_;  // emitting_states_ senones per sequence
+  std::vector<std::array<std::array<float, 4>, 3>> transition_costs_;  // [matrix][from state][to state]
+};
+
+}  // namespace vocalip::align
