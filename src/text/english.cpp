@@ -18,6 +18,8 @@ namespace {
 
 constexpr std::string_view kEspeakVoice = "en-us";  // the accent of the CMU dictionary
 
+constexpr uint8_t kNoPhone = 0xFF;  // in the phone-code table: not an English phone
+
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
 std::string read_whole_file(const std::filesystem::path& path) {
@@ -130,7 +132,6 @@ struct EnglishFrontEnd::Impl {
 };
 
 void EnglishFrontEnd::Impl::load(const std::filesystem::path& path) {
-  constexpr uint8_t kNoPhone = 0xFF;
   std::array<uint8_t, 65536> phone_index;
   phone_index.fill(kNoPhone);
   for (const PhoneInfo& phone : phone_set(Language::English).phones()) {
@@ -178,8 +179,8 @@ void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
     while (pos < line.size() && !is_space(line[pos])) ++pos;
     if (pos == start) break;
     std::string_view phone = without_stress(line.substr(start, pos - start));
-    uint8_t index = phone.size() == 1 || phone.size() == 2 ? phone_index[phone_code(phone)] : 0xFF;
-    if (index == 0xFF)
+    uint8_t index = phone.size() == 1 || phone.size() == 2 ? phone_index[phone_code(phone)] : kNoPhone;
+    if (index == kNoPhone)
       throw Error(path.string() + " line " + std::to_string(line_number) + ": '" + std::string(phone) +
                   "' is not an English phone (data/phones/en.tsv); give a CMU-format ARPAbet dictionary");
     phone_pool.push_back(index);

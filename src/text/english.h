@@ -1,7 +1,10 @@
 #pragma once
-// English front end: normalisation (numbers, abbreviations, punctuation, contractions), pronunciations from
-// the CMU dictionary shipped by pocketsphinx-en-us, espeak-ng (mapped to ARPAbet) for words it lacks.
-// Never fails on an unknown word. Load once; read() is const and thread-safe.
+// English front end: normalisation (numbers, abbreviations, punctuation, contractions; see
+// english_normaliser.h), pronunciations from the CMU dictionary shipped by pocketsphinx-en-us (a word's first
+// variant, stress removed), and for words it lacks espeak-ng's en-us reading mapped to ARPAbet
+// (data/text/espeak_to_arpabet.tsv). Never fails on an unknown word; a token nothing can say (an emoji) is
+// dropped. Load once (the whole dictionary is read in the constructor, about 30 ms); read() and normalise()
+// are const and thread-safe.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -14,7 +17,9 @@ namespace vocalip {
 
 class EnglishFrontEnd {
  public:
-  // dictionary: a CMU-format dictionary (default: the pocketsphinx-en-us cmudict). Throws Error if unreadable.
+  // dictionary: a CMU-format dictionary ("word PH PH", variants "word(2) ..."; cmudict-0.7b's capitals,
+  // stress digits and ";;;" comments are accepted). Default: the pocketsphinx-en-us cmudict. Throws Error if
+  // it is unreadable, empty, or uses a phone outside data/phones/en.tsv (naming the line).
   explicit EnglishFrontEnd(const std::filesystem::path& dictionary = default_dictionary());
   ~EnglishFrontEnd();
   EnglishFrontEnd(EnglishFrontEnd&&) noexcept;
@@ -22,9 +27,10 @@ class EnglishFrontEnd {
 
   static std::filesystem::path default_dictionary();
 
-  // Text -> normalised words (lower case, digits spelled out, punctuation dropped).
+  // Text -> normalised words (lower case, digits spelled out, punctuation dropped). A letter said by its
+  // name is written "x." as in the dictionary ("U.S." -> "u." "s.").
   std::vector<std::string> normalise(std::string_view text) const;
-  // Text -> words with ARPAbet phones (stress removed). Throws Error only if the text has no words at all.
+  // Text -> words with ARPAbet phones (stress removed). Throws Error only if the text has no speakable word.
   Transcript read(std::string_view text) const;
 
  private:
