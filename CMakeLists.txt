@@ -19,6 +19,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_library(MECAB_LIBRARY mecab REQUIRED)
 find_path(MECAB_INCLUDE_DIR mecab.h REQUIRED)
+# Lip capture: ffmpeg's libraries decode the video and its audio; dlib finds the face and fits the landmarks.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
+find_package(dlib REQUIRED)
 
 # Where the acoustic model and dictionaries live on Debian; overridable at run time (see README).
 set(VOCALIP_POCKETSPHINX_MODEL_DIR "/usr/share/pocketsphinx/model/en-us" CACHE PATH "pocketsphinx-en-us model")
@@ -44,6 +47,7 @@ target_compile_definitions(vocalip_lib PRIVATE
 target_link_libraries(vocalip_lib PUBLIC
   PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK
   nlohmann_json::nlohmann_json ${MECAB_LIBRARY})
+target_link_libraries(vocalip_lib PRIVATE PkgConfig::FFMPEG dlib::dlib)
 
 file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(vocalip ${VOCALIP_CLI_SOURCES})

@@ -15,6 +15,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   hts-voice-nitech-jp-atr503-m001
   sox
+  libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
+  libdlib-dev libdlib-data
 )
 
 if [ "${VOCALIP_SKIP_APT:-0}" != 1 ]; then
