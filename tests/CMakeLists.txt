@@ -12,6 +12,7 @@ foreach(test_source IN LISTS VOCALIP_TESTS)
   target_compile_definitions(${name} PRIVATE
     VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_DEFAULT_SHARED_DATA}"
     VOCALIP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    VOCALIP_CLI_PATH="$<TARGET_FILE:vocalip>")
+    VOCALIP_CLI_PATH="$<TARGET_FILE:vocalip>"
+    VOCALIP_BUILD_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

@@ -39,6 +39,8 @@ struct AlignCommand {
   bool quiet = false;
 
   int run() const {
+    // Refuse a bad output name before any work is done.
+    if (output != "-") label_format_for(output);
     std::string utterance = text_file.empty() ? text : read_text_file(text_file);
     Language language = choose_language(lang, utterance);
     Transcript transcript = read_transcript(utterance, language);
