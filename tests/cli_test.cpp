@@ -102,7 +102,7 @@ TEST(Cli, UnknownOutputExtensionNamesTheSupportedOnes) {
 TEST(Cli, UnwritableOutputFolderIsOneClearLineAndLeavesNothing) {
   TempDir dir;
   CommandResult result = run_cli("align --text hello -o " + quoted(dir / "no/such/dir/out.json"));
-  expect_one_line_error(result, "out.json");
+  expect_one_line_error(result, "no/such/dir");
 }
 
 TEST(Cli, ExistingOutputIsUntouchedWhenTheRunFails) {

@@ -1,4 +1,5 @@
 // The JSON timeline (format in labels.h, at format_labels).
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
@@ -111,20 +112,26 @@ Timeline read_json_timeline(std::string_view text) {
   return timeline;
 }
 
+// Times to the microsecond: finer than any frame rate, and it keeps binary noise such as
+// 1.1378125000000001 out of files people read and diff.
+namespace {
+double microseconds(double seconds) { return std::round(seconds * 1e6) / 1e6; }
+}  // namespace
+
 std::string write_json_timeline(const Timeline& timeline) {
   Json phonemes = Json::array();
   for (size_t i = 0; i < timeline.segments.size(); ++i) {
     const PhoneSegment& segment = timeline.segments[i];
-    phonemes.push_back({{"start", segment.start},
-                        {"end", segment.end},
+    phonemes.push_back({{"start", microseconds(segment.start)},
+                        {"end", microseconds(segment.end)},
                         {"phone", segment.phone},
                         {"group", lip_group(timeline, i)},
                         {"word", segment.word}});
   }
   Json document = {{"version", kJsonVersion},
                    {"language", language_code(timeline.language)},
-                   {"duration", timeline.segments.back().end},
-                   {"confidence", timeline.confidence},
+                   {"duration", microseconds(timeline.segments.back().end)},
+                   {"confidence", std::round(timeline.confidence * 1e4) / 1e4},
                    {"low_confidence", timeline.low_confidence},
                    {"phonemes", std::move(phonemes)}};
   // Invalid UTF-8 in a word (from a foreign label file) is replaced, not a reason to fail the whole output.
