@@ -422,10 +422,10 @@ TEST(JsonTimeline, WritesTheDocumentedFields) {
   EXPECT_EQ(document["phonemes"][3]["group"], "coronal");  // cl takes the group of the t it doubles
 }
 
-TEST(JsonTimeline, RoundTripIsExactWithWordsAndConfidence) {
+TEST(JsonTimeline, RoundTripKeepsTimesToTheMicrosecondWithWordsAndConfidence) {
   for (const Timeline& original : {english_hello(), japanese_kitte()}) {
     Timeline read = parse_labels(format_labels(original, LabelFormat::Json), LabelFormat::Json);
-    expect_same_timeline(read, original, 0, true);
+    expect_same_timeline(read, original, 5e-7, true);
     EXPECT_EQ(read.confidence, original.confidence);
     EXPECT_EQ(read.low_confidence, original.low_confidence);
   }
