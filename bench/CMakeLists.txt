@@ -6,3 +6,12 @@ foreach(bench_source IN LISTS VOCALIP_BENCHES)
   add_executable(${name} ${bench_source})
   target_link_libraries(${name} PRIVATE vocalip_lib benchmark::benchmark)
 endforeach()
+
+# Alignment accuracy against reference labels and real-time factor: a plain program that prints tables
+# (run it through bench/run_alignment_accuracy.sh).
+add_executable(alignment_accuracy alignment_accuracy.cpp)
+target_link_libraries(alignment_accuracy PRIVATE vocalip_lib)
+get_filename_component(VOCALIP_BENCH_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data ABSOLUTE)
+target_compile_definitions(alignment_accuracy PRIVATE
+  VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}"
+  VOCALIP_BENCH_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

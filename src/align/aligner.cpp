@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <span>
@@ -28,6 +29,12 @@ constexpr align::SearchOptions kSearch{
 // Confidence compares the aligned path with the best context-independent phone state on every this many
 // frames (scoring those states costs time, and a sample of the frames measures the match as well).
 constexpr size_t kReferenceEvery = 4;
+
+// Timeline::confidence is the mean log-likelihood per frame of the aligned states relative to the best
+// context-independent state (nats; can be above 0, as context-dependent states fit better). Calibrated on
+// LibriVox (pocketsphinx-testdata) and CMU ARCTIC: matched transcripts -0.4 .. 0.9, another utterance's
+// transcript -8 .. -5.5 (or no alignment at all); emuR's Australian speech, matched, -1.6 .. 0.6.
+constexpr double kLowConfidence = -3.0;
 
 // Audio is scored in stretches of at most this length, cut in the quietest spot of the last part, so that
 // features (and their per-stretch mean normalisation) stay close to what the model saw in training and the
@@ -106,6 +113,16 @@ Timeline timeline_of_path(const align::SearchResult& best, const align::Alignmen
   return timeline;
 }
 
+// Why no path reached the end: too little audio for the phones (each needs 3 frames), or a mismatch.
+[[noreturn]] void throw_unalignable(const align::AlignmentGraph& graph, size_t frames, double duration) {
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.2f s", duration);
+  if (frames < 3 * size_t(graph.acoustic_phones))
+    throw Error(std::string("the audio (") + seconds + ") is too short for its transcript; check that the text belongs to this recording");
+  throw Error(std::string("the transcript does not match the audio (") + seconds +
+              "): no alignment fits; check that the text belongs to this recording and the language is right");
+}
+
 }  // namespace
 
 struct Aligner::Impl {
@@ -125,8 +142,10 @@ Timeline Aligner::align(const Audio& audio, const Transcript& transcript, const 
 }
 
 Timeline Aligner::Impl::align(const Audio& input, const Transcript& transcript, const Progress& progress) {
-  const Audio audio = input.sample_rate == kAlignSampleRate ? input : to_mono_resampled(input.samples, 1, input.sample_rate);
-  if (audio.samples.empty()) throw Error("cannot align: the audio is empty");
+  if (input.samples.empty()) throw Error("cannot align: the audio is empty");
+  Audio resampled;  // only for input at another rate; 16 kHz input is used in place
+  if (input.sample_rate != kAlignSampleRate) resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
+  const Audio& audio = input.sample_rate == kAlignSampleRate ? input : resampled;
   const align::AlignmentGraph graph = align::build_alignment_graph(transcript, model);
   align::ViterbiSearch search(graph, kSearch);
 
@@ -158,13 +177,11 @@ Timeline Aligner::Impl::align(const Audio& input, const Transcript& transcript, 
   }
 
   const align::SearchResult best = search.best_path();
-  if (best.path.empty())
-    throw Error("cannot align the transcript to the audio: the audio (" + std::to_string(audio.duration()) +
-                " s) is too short for the transcript, or does not contain it");
-
+  if (best.path.empty()) throw_unalignable(graph, frame_start.size(), audio.duration());
   Timeline timeline = timeline_of_path(best, graph, transcript, frame_start, model.window_centre_offset(),
                                        audio.duration());
   timeline.confidence = best.reference_frames > 0 ? -best.excess_cost * kScoreUnitNats / best.reference_frames : 0;
+  timeline.low_confidence = timeline.confidence < kLowConfidence;
   return timeline;
 }
 

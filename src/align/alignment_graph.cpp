@@ -55,6 +55,7 @@ class GraphBuilder {
     graph_.start_nodes.push_back(leading);
     std::vector<int> into_joined, into_paused{leading};
     for (size_t w = 0; w < words.size(); ++w) {
+      graph_.acoustic_phones += int(words[w].phones.size());
       const int left = w > 0 ? words[w - 1].phones.back().id : -1;
       const int right = w + 1 < words.size() ? words[w + 1].phones.front().id : -1;
       const auto [entries, exits] = add_word(words[w], left, right);

@@ -24,6 +24,7 @@ struct AlignmentGraph {
   std::vector<int> start_nodes;  // nodes a path may begin in
   std::vector<int> final_nodes;  // nodes a path may end in
   std::vector<int> furthest_successor;  // per node: the highest node index it leads to (itself if none)
+  int acoustic_phones = 0;  // on every path; each takes at least 3 frames
 };
 
 // Throws Error if the transcript has no phones or a phone without acoustic phones in the model.

@@ -1,0 +1,367 @@
+// Accuracy and speed of forced alignment on real speech (see bench/run_alignment_accuracy.sh).
+//
+// Accuracy: phone boundaries of the aligner against reference labels: emuR-ae-andosl (hand-labelled,
+// Australian English) and CMU ARCTIC a0009 (HTS labels, themselves automatic). Reference labels are mapped
+// to ARPAbet with bench/data/*_to_arpabet.tsv. How boundaries are matched: the reference phone sequence and
+// the aligner's (pauses included, as "sil") are aligned by edit distance, where a reference phone matches
+// an aligned phone if the table allows that ARPAbet phone for it. A reference boundary is scored when the
+// phones on both of its sides matched, one to one, two consecutive aligned segments: then the aligner's
+// boundary between those two segments is the one that corresponds. Boundaries next to a phone the two sides
+// disagree on (a dialect vowel, an elided or inserted phone, a pause only one side has) are not scored; the
+// table says how many were.
+//
+// Confidence: Timeline::confidence and low_confidence for every utterance with its own transcript and with
+// the next utterance's.
+//
+// Speed: the real-time factor (processing time / audio duration) of alignment on the LibriVox speech of
+// pocketsphinx-testdata, model loading counted separately; optionally (--long-minutes N) a long input made
+// by repeating that speech and its transcript, with time and peak memory.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "align/aligner.h"
+#include "audio/audio.h"
+#include "core/error.h"
+#include "core/tsv.h"
+#include "labels/labels.h"
+#include "text/english.h"
+
+namespace fs = std::filesystem;
+using namespace vocalip;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + path.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// ---- Reference labels -------------------------------------------------------------------------------
+
+struct ReferencePhone {
+  double start = 0, end = 0;
+  std::string label;                 // as in the reference (after joining multi-label phones)
+  std::vector<std::string> accepts;  // ARPAbet phones (or "sil") it matches; empty: never scored
+};
+
+class LabelMap {
+ public:
+  // identity: labels not in the table map to themselves in upper case (ARCTIC's phones are ARPAbet).
+  LabelMap(const fs::path& table, bool identity) : identity_(identity) {
+    for (const auto& row : parse_tsv(read_text(table))) {
+      if (row.fields.size() != 2) throw Error(table.string() + " line " + std::to_string(row.line) + ": expected label<TAB>arpabet");
+      rules_.push_back({split_words(row.fields[0]), split_words(row.fields[1])});
+    }
+    // Longest label sequences first, so "t S" wins over "t".
+    std::stable_sort(rules_.begin(), rules_.end(), [](auto& a, auto& b) { return a.labels.size() > b.labels.size(); });
+  }
+
+  std::vector<ReferencePhone> apply(const std::vector<LabelInterval>& intervals, const std::string& source) const {
+    std::vector<ReferencePhone> phones;
+    for (size_t i = 0; i < intervals.size();) {
+      const Rule* rule = match(intervals, i);
+      if (!rule && !identity_) throw Error(source + ": label '" + intervals[i].label + "' is not in the mapping table");
+      const size_t n = rule ? rule->labels.size() : 1;
+      ReferencePhone phone{intervals[i].start, intervals[i + n - 1].end, intervals[i].label, {}};
+      for (size_t k = 1; k < n; ++k) phone.label += " " + intervals[i + k].label;
+      if (rule && rule->arpabet == std::vector<std::string>{"+"}) {
+        if (phones.empty()) throw Error(source + ": '" + intervals[i].label + "' continues nothing");
+        phones.back().end = phone.end;
+        phones.back().label += " " + phone.label;
+      } else {
+        if (!rule) phone.accepts = {upper(intervals[i].label)};
+        else if (rule->arpabet != std::vector<std::string>{"?"}) phone.accepts = rule->arpabet;
+        phones.push_back(phone);
+      }
+      i += n;
+    }
+    return phones;
+  }
+
+ private:
+  struct Rule {
+    std::vector<std::string> labels, arpabet;
+  };
+  const Rule* match(const std::vector<LabelInterval>& intervals, size_t i) const {
+    for (const Rule& rule : rules_) {
+      if (i + rule.labels.size() > intervals.size()) continue;
+      bool same = true;
+      for (size_t k = 0; k < rule.labels.size() && same; ++k) same = intervals[i + k].label == rule.labels[k];
+      if (same) return &rule;
+    }
+    return nullptr;
+  }
+  static std::string upper(std::string s) {
+    for (char& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
+    return s;
+  }
+  std::vector<Rule> rules_;
+  bool identity_;
+};
+
+// ESPS/xlabel files of the EMU database: a header up to "#", then "time colour label" lines where time is
+// the END of the segment (the first segment starts at 0); lines end in CR LF. The stretch after the last label is silence.
+std::vector<LabelInterval> read_esps_lab(const fs::path& path, double duration) {
+  std::istringstream in(read_text(path));
+  std::string line;
+  while (std::getline(in, line) && line.substr(0, line.find_last_not_of("\r") + 1) != "#") {}
+  std::vector<LabelInterval> intervals;
+  double start = 0, end = 0;
+  std::string colour, label;
+  while (in >> end >> colour >> label) {
+    intervals.push_back({start, end, label});
+    start = end;
+  }
+  if (duration - start > 0.010) intervals.push_back({start, duration, "H#"});
+  return intervals;
+}
+
+// ---- Boundary matching --------------------------------------------------------------------------------
+
+struct BoundaryErrors {
+  std::vector<double> errors;  // seconds, absolute
+  size_t reference_boundaries = 0;
+  void add(const BoundaryErrors& other) {
+    errors.insert(errors.end(), other.errors.begin(), other.errors.end());
+    reference_boundaries += other.reference_boundaries;
+  }
+};
+
+bool accepts(const ReferencePhone& reference, const PhoneSegment& aligned) {
+  return std::find(reference.accepts.begin(), reference.accepts.end(), aligned.phone) != reference.accepts.end();
+}
+
+// Edit-distance alignment of the two phone sequences; returns, per reference phone, the index of the
+// aligned segment it matched (accepts() true), or -1.
+std::vector<int> match_phones(const std::vector<ReferencePhone>& reference, const std::vector<PhoneSegment>& aligned) {
+  const size_t R = reference.size(), A = aligned.size();
+  std::vector<std::vector<int>> cost(R + 1, std::vector<int>(A + 1));
+  for (size_t r = 0; r <= R; ++r) cost[r][0] = int(r);
+  for (size_t a = 0; a <= A; ++a) cost[0][a] = int(a);
+  for (size_t r = 1; r <= R; ++r)
+    for (size_t a = 1; a <= A; ++a)
+      cost[r][a] = std::min({cost[r - 1][a - 1] + (accepts(reference[r - 1], aligned[a - 1]) ? 0 : 1),
+                             cost[r - 1][a] + 1, cost[r][a - 1] + 1});
+  std::vector<int> matched(R, -1);
+  for (size_t r = R, a = A; r > 0 && a > 0;) {
+    const bool same = accepts(reference[r - 1], aligned[a - 1]);
+    if (cost[r][a] == cost[r - 1][a - 1] + (same ? 0 : 1)) {
+      if (same) matched[r - 1] = int(a - 1);
+      --r, --a;
+    } else if (cost[r][a] == cost[r - 1][a] + 1) {
+      --r;
+    } else {
+      --a;
+    }
+  }
+  return matched;
+}
+
+BoundaryErrors score_boundaries(const std::vector<ReferencePhone>& reference, const Timeline& timeline,
+                                const std::string& name, bool verbose) {
+  const std::vector<int> matched = match_phones(reference, timeline.segments);
+  BoundaryErrors result;
+  result.reference_boundaries = reference.size() - 1;
+  for (size_t r = 0; r + 1 < reference.size(); ++r) {
+    const int a = matched[r];
+    const bool scored = a >= 0 && matched[r + 1] == a + 1;
+    const double error = scored ? timeline.segments[size_t(a)].end - reference[r].end : 0;
+    if (scored) result.errors.push_back(std::abs(error));
+    if (verbose) {
+      std::printf("  %-9s %6s | %-6s ref %.3f", name.c_str(), reference[r].label.c_str(), reference[r + 1].label.c_str(),
+                  reference[r].end);
+      if (scored) std::printf("  aligned %.3f  error %+4.0f ms\n", timeline.segments[size_t(a)].end, error * 1000);
+      else std::printf("  (not scored)\n");
+    }
+  }
+  return result;
+}
+
+void print_accuracy_row(const std::string& name, int utterances, const BoundaryErrors& e) {
+  std::vector<double> sorted = e.errors;
+  std::sort(sorted.begin(), sorted.end());
+  auto share = [&](double limit) {
+    return sorted.empty() ? 0.0 : 100.0 * double(std::upper_bound(sorted.begin(), sorted.end(), limit) - sorted.begin()) / double(sorted.size());
+  };
+  double sum = 0;
+  for (double x : sorted) sum += x;
+  std::printf("| %-34s | %4d | %4zu / %-4zu | %6.1f %% | %6.1f %% | %6.1f ms | %6.1f ms |\n", name.c_str(), utterances,
+              sorted.size(), e.reference_boundaries, share(0.020), share(0.050),
+              sorted.empty() ? 0.0 : 1000 * sum / double(sorted.size()),
+              sorted.empty() ? 0.0 : 1000 * sorted[sorted.size() / 2]);
+}
+
+// ---- Speed ---------------------------------------------------------------------------------------------
+
+double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+long peak_rss_kib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+struct Utterance {
+  Audio audio;
+  std::string text;
+};
+
+// pocketsphinx-testdata's LibriVox files and their transcripts ("<s> words </s> (file id)").
+std::vector<Utterance> librivox(const fs::path& dir) {
+  std::vector<Utterance> utterances;
+  std::istringstream lines(read_text(dir / "transcription"));
+  for (std::string line; std::getline(lines, line);) {
+    const auto open = line.rfind('('), close = line.rfind(')');
+    if (open == std::string::npos || close < open) continue;
+    std::string text = line.substr(0, open);
+    for (const char* tag : {"<s>", "</s>"})
+      if (auto at = text.find(tag); at != std::string::npos) text.erase(at, std::string(tag).size());
+    utterances.push_back({load_audio(dir / (line.substr(open + 1, close - open - 1) + ".wav")), text});
+  }
+  if (utterances.empty()) throw Error("no utterances in " + (dir / "transcription").string());
+  return utterances;
+}
+
+void print_speed(Aligner& aligner, const EnglishFrontEnd& english, const std::vector<Utterance>& utterances,
+                 const std::string& name, double model_seconds) {
+  double audio_seconds = 0, cpu = 0, wall = 0;
+  bool flagged = false;
+  for (const auto& u : utterances) {
+    const Transcript transcript = english.read(u.text);
+    const double cpu0 = cpu_seconds(), wall0 = wall_seconds();
+    const Timeline timeline = aligner.align(u.audio, transcript);
+    cpu += cpu_seconds() - cpu0, wall += wall_seconds() - wall0;
+    audio_seconds += u.audio.duration();
+    flagged = flagged || timeline.low_confidence;
+  }
+  std::printf("| %-34s | %5zu | %8.1f s | %7.3f s | %7.3f s | %7.4f | %7.4f | %5.0f MiB | %s |\n", name.c_str(),
+              utterances.size(), audio_seconds, model_seconds, cpu, cpu / audio_seconds, wall / audio_seconds,
+              double(peak_rss_kib()) / 1024, flagged ? "yes" : "no");
+}
+
+// One long utterance: the given ones back to back (with their own pauses) until minutes are reached.
+Utterance repeated(const std::vector<Utterance>& utterances, double minutes) {
+  Utterance joined;
+  while (joined.audio.duration() < minutes * 60)
+    for (const auto& u : utterances) {
+      joined.audio.samples.insert(joined.audio.samples.end(), u.audio.samples.begin(), u.audio.samples.end());
+      joined.text += u.text + " ";
+    }
+  return joined;
+}
+
+// Confidence of matched pairs against pairs of one utterance's audio and the next one's transcript.
+void print_confidence(Aligner& aligner, const EnglishFrontEnd& english, const std::vector<Utterance>& utterances) {
+  std::printf("\n| %-34s | %5s | %8s | %8s | %-20s |\n", "confidence (nats per frame)", "pairs", "lowest", "highest",
+              "low_confidence/error");
+  std::printf("|%s|-------|----------|----------|----------------------|\n", std::string(36, '-').c_str());
+  for (const bool matched : {true, false}) {
+    double lowest = INFINITY, highest = -INFINITY;
+    int flagged = 0, rejected = 0;
+    for (size_t i = 0; i < utterances.size(); ++i) {
+      const std::string& text = utterances[matched ? i : (i + 1) % utterances.size()].text;
+      try {
+        const Timeline timeline = aligner.align(utterances[i].audio, english.read(text));
+        lowest = std::min(lowest, timeline.confidence), highest = std::max(highest, timeline.confidence);
+        flagged += timeline.low_confidence;
+      } catch (const Error&) {
+        ++rejected;
+      }
+    }
+    std::printf("| %-34s | %5zu | %8.2f | %8.2f | %6d / %-5d        |\n", matched ? "own transcript" : "next utterance's transcript",
+                utterances.size(), lowest, highest, flagged, rejected);
+  }
+}
+
+struct Options {
+  fs::path shared_data, librivox, tables;
+  double long_minutes = 0;
+  bool verbose = false;
+};
+
+Options parse_options(int argc, char** argv) {
+  Options options{VOCALIP_SHARED_DATA_DEFAULT, "/usr/share/pocketsphinx/test/data/librivox", VOCALIP_BENCH_DATA_DIR};
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw Error(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--shared-data") options.shared_data = value();
+    else if (arg == "--librivox") options.librivox = value();
+    else if (arg == "--long-minutes") options.long_minutes = std::stod(value());
+    else if (arg == "--verbose") options.verbose = true;
+    else throw Error("usage: alignment_accuracy [--shared-data DIR] [--librivox DIR] [--long-minutes N] [--verbose]");
+  }
+  return options;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Options options = parse_options(argc, argv);
+  const EnglishFrontEnd english;
+  const double load0 = wall_seconds();
+  Aligner aligner;
+  const double model_seconds = wall_seconds() - load0;
+
+  std::printf("| %-34s | %4s | %-11s | %8s | %8s | %9s | %9s |\n", "reference", "utts", "scored/all", "<= 20 ms",
+              "<= 50 ms", "mean |err|", "median");
+  std::printf("|%s|------|-------------|----------|----------|-----------|-----------|\n", std::string(36, '-').c_str());
+
+  const fs::path emur = options.shared_data / "emuR-ae-andosl";
+  const LabelMap emur_map(options.tables / "emur_to_arpabet.tsv", false);
+  BoundaryErrors emur_errors;
+  std::vector<Utterance> all;  // every utterance with its transcript, for the confidence table
+  for (const auto& entry : fs::directory_iterator(emur / "wav")) {
+    const std::string id = entry.path().stem().string();
+    all.push_back({load_audio(entry.path()), read_text(emur / "txt" / (id + ".txt"))});
+    const Timeline timeline = aligner.align(all.back().audio, english.read(all.back().text));
+    const auto reference = emur_map.apply(read_esps_lab(emur / "lab" / (id + ".lab"), all.back().audio.duration()), id);
+    emur_errors.add(score_boundaries(reference, timeline, id, options.verbose));
+  }
+  print_accuracy_row("emuR-ae-andosl (hand labels)", int(all.size()), emur_errors);
+
+  const fs::path arctic = options.shared_data / "cmu-arctic";
+  const LabelMap arctic_map(options.tables / "arctic_to_arpabet.tsv", true);
+  all.push_back({load_audio(arctic / "arctic_a0009.wav"), "He turned sharply, and faced Gregson across the table."});
+  const Timeline arctic_timeline = aligner.align(all.back().audio, english.read(all.back().text));
+  const auto arctic_reference =
+      arctic_map.apply(parse_lab_intervals(read_text(arctic / "arctic_a0009_phone.lab")), "arctic_a0009");
+  print_accuracy_row("cmu-arctic a0009 (HTS labels)", 1,
+                     score_boundaries(arctic_reference, arctic_timeline, "a0009", options.verbose));
+
+  const auto books = librivox(options.librivox);
+  all.insert(all.end(), books.begin(), books.end());
+  print_confidence(aligner, english, all);
+
+  std::printf("\n| %-34s | %5s | %10s | %9s | %9s | %7s | %7s | %9s | %s |\n", "speed (one core)", "files", "audio",
+              "model load", "align CPU", "RTF CPU", "RTF wall", "peak RSS", "flagged");
+  std::printf("|%s|-------|------------|-----------|-----------|---------|---------|-----------|---------|\n",
+              std::string(36, '-').c_str());
+  print_speed(aligner, english, books, "LibriVox (pocketsphinx-testdata)", model_seconds);
+  if (options.long_minutes > 0)
+    print_speed(aligner, english, {repeated(books, options.long_minutes)},
+                "LibriVox repeated to " + std::to_string(int(options.long_minutes)) + " min", model_seconds);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "alignment_accuracy: %s\n", e.what());
+  return 1;
+}
