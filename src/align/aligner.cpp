@@ -30,6 +30,8 @@ constexpr align::SearchOptions kSearch{
 // frames (scoring those states costs time, and a sample of the frames measures the match as well).
 constexpr size_t kReferenceEvery = 4;
 
+constexpr size_t kProgressEvery = 500;  // frames (5 s of audio) between progress reports
+
 // Timeline::confidence is the mean log-likelihood per frame of the aligned states relative to the best
 // context-independent state (nats; can be above 0, as context-dependent states fit better). Calibrated on
 // LibriVox (pocketsphinx-testdata) and CMU ARCTIC: matched transcripts -0.4 .. 0.9, another utterance's
@@ -172,6 +174,8 @@ Timeline Aligner::Impl::align(const Audio& input, const Transcript& transcript, 
             reference = *std::min_element(costs, costs + model.context_independent_senones());
           frame_start.push_back(offset + double(frame_start.size() - first_frame) * kFrameSeconds);
           search.step(costs, reference);
+          if (progress && frame_start.size() % kProgressEvery == 0)
+            progress(std::min(1.0, frame_start.back() / audio.duration()));
         });
     if (progress) progress(double(end) / double(samples.size()));
   }
