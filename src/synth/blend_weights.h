@@ -1,0 +1,72 @@
+#pragma once
+// Blend weights by Gaussian fitting (the poster's eq. 2): the estimated lip trajectory x(t) is explained as
+//   x(t) ~ sum_n K_n w_n(t),   w_n(t) = sum_m A_nm exp(-(t - p_nm)^2 / 2 sigma_nm^2),
+// with the Gaussians of target n only in segments whose group target n may occupy (a vowel target: segments
+// of that vowel), each centre p_nm bounded to its own share of its segment, 0 <= A <= 1 and sigma within
+// [min_sigma, max_sigma]. The loss is soft-L1 (a smooth absolute error, as the poster's |.|), minimised by
+// Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a Gaussian reaches only
+// a few segments) and solved by banded Cholesky. The fit runs in windows split at long pauses, where nothing
+// moves, so its cost is linear in the length of the speech.
+#include <string>
+#include <vector>
+
+#include "core/timeline.h"
+#include "model/unit_model.h"
+#include "synth/lip_trajectory.h"
+#include "synth/weight_track.h"
+
+namespace vocalip {
+
+struct BlendTarget {
+  std::string name;
+  LipSample shape;                  // K_n: the rig shape's lip displacement in model units
+  std::vector<std::string> groups;  // segment groups its Gaussians may sit in (lip groups / vowel targets)
+  bool operator==(const BlendTarget&) const = default;
+};
+
+// A stretch of the timeline as eq. 2 sees it: group is the vowel target of a vowel (each half of a
+// diphthong is its own segment), the lip group of a consonant, or "sil".
+struct BlendSegment {
+  double start = 0;
+  double end = 0;
+  std::string group;
+};
+
+struct BlendOptions {
+  double loss_scale = 0.05;  // soft-L1 knee, model units: errors beyond it count linearly
+  // A Gaussian narrower than min_sigma opens or closes the mouth faster than lips move; one wider than
+  // max_sigma blurs neighbouring syllables together.
+  double min_sigma = 0.03;
+  double max_sigma = 0.12;
+  double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
+  double window_split_pause = 0.6;   // s: pauses at least this long separate independent fitting windows
+  int max_iterations = 30;
+};
+
+struct GaussianComponent {
+  size_t target = 0;  // index into the targets
+  double amplitude = 0, centre = 0, sigma = 0;
+};
+
+struct BlendFit {
+  WeightTrack weights;                 // at the requested fps, clamped to [0, 1]
+  std::vector<GaussianComponent> components;
+};
+
+// The model's five vowel targets as rig shapes. K_n is scaled up from the model's median peak to the 90th
+// percentile of how far the model's units of vowel n reach along it, so that w_n = 1 is a full-strength
+// vowel and the fitted weights stay within [0, 1] in practice instead of clipping on every open vowel.
+std::vector<BlendTarget> vowel_blend_targets(const UnitModel& model);
+
+// The timeline cut as eq. 2 needs it (vowels mapped to targets by the model, as lip motion does).
+std::vector<BlendSegment> blend_segments(const Timeline& timeline, const UnitModel& model);
+
+// Fits the Gaussians to the trajectory and samples the weights at frames k / fps, k = 0 .. duration * fps.
+BlendFit fit_blend_weights(const LipTrajectory& trajectory, const std::vector<BlendSegment>& segments,
+                           const std::vector<BlendTarget>& targets, double fps, double duration,
+                           const BlendOptions& options = {});
+
+// sum_n K_n w_n(frame): the lips the weights show.
+LipTrajectory reproduce_lips(const WeightTrack& weights, const std::vector<BlendTarget>& targets);
+
+}  // namespace vocalip

@@ -1,0 +1,310 @@
+#include "synth/lip_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "phones/phone_set.h"
+#include "synth/timeline_check.h"
+#include "synth/unit_scales.h"
+
+namespace vocalip {
+
+double raised_cosine(double u) {
+  if (u <= 0) return 0;
+  if (u >= 1) return 1;
+  return 0.5 - 0.5 * std::cos(std::numbers::pi * u);
+}
+
+double closure_factor(double t, const PhoneSegment& bilabial) {
+  const double half_hold = (bilabial.end - bilabial.start) / 4;
+  return raised_cosine((std::abs(t - (bilabial.start + bilabial.end) / 2) - half_hold) / kClosureRampSeconds);
+}
+
+namespace {
+
+constexpr double kStep = 1.0 / kLipMotionRate;
+// A source part shorter than this has no shape to stretch (a unit cut at the edge of its utterance).
+constexpr double kMinSourceSeconds = 1e-3;
+// Each round lowers E and there are finitely many instance choices; in practice two or three rounds settle.
+constexpr int kMaxSelectionRounds = 8;
+
+long grid_floor(double t) { return static_cast<long>(std::floor(t * kLipMotionRate + 1e-9)); }
+long grid_ceil(double t) { return static_cast<long>(std::ceil(t * kLipMotionRate - 1e-9)); }
+double grid_time(long k) { return static_cast<double>(k) * kStep; }
+
+double dot(const LipSample& a, const LipSample& b) { return a.width * b.width + a.height * b.height; }
+
+// Normalised time in [0, 1] of part `part` at offset u from its start, when the source part lasted `source`
+// seconds and the new one lasts `target` seconds (see LipMotionOptions::max_stretch).
+double part_time(int part, double u, double source, double target, double max_stretch) {
+  const double played = max_stretch * source;
+  if (source < kMinSourceSeconds || target <= played) return std::clamp(u / target, 0.0, 1.0);
+  const double hold = target - played;
+  switch (part) {
+    case kLeftPart:  // the approach to the vowel happens at the vowel end of the context
+      return std::clamp((u - hold) / played, 0.0, 1.0);
+    case kVowelPart:  // open, hold the middle, close
+      if (u < played / 2) return std::max(u, 0.0) / played;
+      if (u < played / 2 + hold) return 0.5;
+      return std::min((u - hold) / played, 1.0);
+    default:
+      return std::clamp(u / played, 0.0, 1.0);
+  }
+}
+
+LipSample sample_part(const std::vector<LipPoint>& samples, double tau) {
+  const double pos = tau * static_cast<double>(samples.size() - 1);
+  const size_t i = std::min(static_cast<size_t>(pos), samples.size() - 2);
+  const double u = pos - static_cast<double>(i);
+  const LipPoint& a = samples[i];
+  const LipPoint& b = samples[i + 1];
+  return {a.width + u * (b.width - a.width), a.height + u * (b.height - a.height)};
+}
+
+// A unit time-warped onto a span, on the grid t_k = k / kLipMotionRate; it holds its end values beyond the
+// sampled range.
+struct WarpedUnit {
+  long first = 0;
+  std::vector<LipSample> values;
+
+  const LipSample& at(long k) const {
+    const long last = first + static_cast<long>(values.size()) - 1;
+    return values[static_cast<size_t>(std::clamp(k, first, last) - first)];
+  }
+  LipSample slope(long k) const {
+    const LipSample& a = at(k - 1);
+    const LipSample& b = at(k + 1);
+    return {(b.width - a.width) / (2 * kStep), (b.height - a.height) / (2 * kStep)};
+  }
+};
+
+WarpedUnit warp(const Unit& unit, const std::array<double, 4>& bounds, long first, long last, double max_stretch) {
+  WarpedUnit out{first, {}};
+  out.values.reserve(static_cast<size_t>(last - first + 1));
+  for (long k = first; k <= last; ++k) {
+    const double t = grid_time(k);
+    int part = kVowelPart;
+    if (t < bounds[1] && bounds[1] > bounds[0]) part = kLeftPart;
+    else if (t > bounds[2] && bounds[3] > bounds[2]) part = kRightPart;
+    const double target = bounds[part + 1] - bounds[part];
+    const double tau = target > 0 ? part_time(part, t - bounds[part], unit.durations[part], target, max_stretch)
+                                  : (t < bounds[part] ? 0.0 : 1.0);
+    out.values.push_back(sample_part(unit.parts[part], tau));
+  }
+  return out;
+}
+
+// Where units i and i+1 meet. Joined units cross-fade over [lo, hi], at least min_overlap long; others are
+// separated by a pause that the relaxation fills.
+struct Overlap {
+  bool joined = false;
+  double lo = 0, hi = 0;
+};
+
+Overlap overlap_of(const VocalicSpan& left, const VocalicSpan& right, double min_overlap) {
+  const double end = left.bounds[3], start = right.bounds[0];
+  if (start >= end + min_overlap) return {};
+  const double centre = (start + end) / 2, half = std::max((end - start) / 2, min_overlap / 2);
+  return {true, centre - half, centre + half};
+}
+
+// The inner product of eq. 1 over [lo, hi]: value term (D) plus derivative term (G).
+double inner(const WarpedUnit& x, const WarpedUnit& y, const Overlap& overlap, double tau2) {
+  double sum = 0;
+  for (long k = grid_ceil(overlap.lo); k <= grid_floor(overlap.hi); ++k)
+    sum += dot(x.at(k), y.at(k)) + tau2 * dot(x.slope(k), y.slope(k));
+  return sum * kStep;
+}
+
+// P, Q, R of every candidate pair across overlap i (unit_scales.h), for all candidates of both units.
+struct OverlapTerms {
+  std::vector<double> self_left;   // per candidate of unit i
+  std::vector<double> self_right;  // per candidate of unit i+1
+  std::vector<double> cross;       // [candidate of i][candidate of i+1], row-major
+};
+
+OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vector<WarpedUnit>& right,
+                           const Overlap& overlap, double tau2) {
+  OverlapTerms terms;
+  if (!overlap.joined) return terms;
+  for (const WarpedUnit& x : left) terms.self_left.push_back(inner(x, x, overlap, tau2));
+  for (const WarpedUnit& y : right) terms.self_right.push_back(inner(y, y, overlap, tau2));
+  for (const WarpedUnit& x : left)
+    for (const WarpedUnit& y : right) terms.cross.push_back(inner(x, y, overlap, tau2));
+  return terms;
+}
+
+double pair_cost(const OverlapTerms& terms, size_t c, size_t d, size_t right_count, double a, double b) {
+  if (terms.cross.empty()) return 0;
+  return a * a * terms.self_left[c] - 2 * a * b * terms.cross[c * right_count + d] + b * b * terms.self_right[d];
+}
+
+// Viterbi over the chain: the instances minimising the overlap costs at the given scales (the prior does not
+// depend on the instances). Ties go to the earlier candidate, so the choice is deterministic.
+std::vector<size_t> best_instances(const std::vector<size_t>& counts, const std::vector<OverlapTerms>& terms,
+                                   const std::vector<double>& scales) {
+  const size_t n = counts.size();
+  std::vector<std::vector<size_t>> back(n);
+  std::vector<double> cost(counts[0], 0);
+  for (size_t i = 1; i < n; ++i) {
+    std::vector<double> next(counts[i], std::numeric_limits<double>::infinity());
+    back[i].assign(counts[i], 0);
+    for (size_t d = 0; d < counts[i]; ++d)
+      for (size_t c = 0; c < counts[i - 1]; ++c) {
+        const double total = cost[c] + pair_cost(terms[i - 1], c, d, counts[i], scales[i - 1], scales[i]);
+        if (total < next[d]) next[d] = total, back[i][d] = c;
+      }
+    cost = std::move(next);
+  }
+  std::vector<size_t> choice(n);
+  choice[n - 1] = static_cast<size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  for (size_t i = n - 1; i > 0; --i) choice[i - 1] = back[i][choice[i]];
+  return choice;
+}
+
+ScaleProblem scale_problem(const std::vector<OverlapTerms>& terms, const std::vector<size_t>& choice,
+                           const std::vector<size_t>& counts, double prior) {
+  ScaleProblem problem;
+  problem.prior = prior;
+  for (size_t i = 0; i + 1 < choice.size(); ++i) {
+    const bool joined = !terms[i].cross.empty();
+    problem.self_left.push_back(joined ? terms[i].self_left[choice[i]] : 0);
+    problem.self_right.push_back(joined ? terms[i].self_right[choice[i + 1]] : 0);
+    problem.cross.push_back(joined ? terms[i].cross[choice[i] * counts[i + 1] + choice[i + 1]] : 0);
+  }
+  return problem;
+}
+
+// Fills the grid points no unit covers: from the last covered value the mouth relaxes to neutral, and from
+// neutral it moves to the next covered value, each within relax_seconds (or the gap, if shorter).
+void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& covered, long first_index,
+                     double relax_seconds) {
+  const size_t n = values.size();
+  size_t k = 0;
+  while (k < n) {
+    if (covered[k]) {
+      ++k;
+      continue;
+    }
+    size_t end = k;
+    while (end < n && !covered[end]) ++end;
+    const bool has_before = k > 0, has_after = end < n;
+    const double t_before = grid_time(first_index + static_cast<long>(k) - 1);
+    const double t_after = grid_time(first_index + static_cast<long>(end));
+    const double relax = has_before && has_after ? std::min(relax_seconds, t_after - t_before) : relax_seconds;
+    const LipSample before = has_before ? values[k - 1] : LipSample{};
+    const LipSample after = has_after ? values[end] : LipSample{};
+    for (size_t g = k; g < end; ++g) {
+      const double t = grid_time(first_index + static_cast<long>(g));
+      const double keep_before = has_before ? 1 - raised_cosine((t - t_before) / relax) : 0;
+      const double keep_after = has_after ? 1 - raised_cosine((t_after - t) / relax) : 0;
+      values[g] = {before.width * keep_before + after.width * keep_after,
+                   before.height * keep_before + after.height * keep_after};
+    }
+    k = end;
+  }
+}
+
+// Pulls the height to 0 over the middle half of every bilabial segment whose estimate does not close.
+std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height) {
+  std::vector<size_t> enforced;
+  const long first = grid_floor(trajectory.start_time);
+  const long last = first + static_cast<long>(trajectory.samples.size()) - 1;
+  auto height_at = [&](long k) -> double& { return trajectory.samples[static_cast<size_t>(std::clamp(k, first, last) - first)].height; };
+  for (size_t s = 0; s < timeline.segments.size(); ++s) {
+    if (lip_group(timeline, s) != "bilabial") continue;
+    const PhoneSegment& segment = timeline.segments[s];
+    const double centre = (segment.start + segment.end) / 2;
+    double lowest = height_at(std::lround(centre * kLipMotionRate));
+    for (long k = grid_ceil(segment.start); k <= grid_floor(segment.end); ++k) lowest = std::min(lowest, height_at(k));
+    if (lowest <= closed_height) continue;
+    const double reach = (segment.end - segment.start) / 4 + kClosureRampSeconds;
+    for (long k = std::max(first, grid_floor(centre - reach)); k <= std::min(last, grid_ceil(centre + reach)); ++k)
+      height_at(k) *= closure_factor(grid_time(k), segment);
+    enforced.push_back(s);
+  }
+  return enforced;
+}
+
+}  // namespace
+
+LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, const LipMotionOptions& options) {
+  check_timeline(timeline);
+  const std::vector<VocalicSpan> spans = vocalic_spans(timeline);
+  const size_t n = spans.size();
+  LipMotion motion;
+
+  // Candidates of every span, warped onto it over the span plus both cross-fade windows.
+  std::vector<Overlap> overlaps;
+  for (size_t i = 0; i + 1 < n; ++i) overlaps.push_back(overlap_of(spans[i], spans[i + 1], options.min_overlap));
+  std::vector<std::vector<uint32_t>> candidates(n);
+  std::vector<std::vector<WarpedUnit>> warped(n);
+  std::vector<size_t> counts(n);
+  for (size_t i = 0; i < n; ++i) {
+    const VocalicSpan& span = spans[i];
+    PlacedUnit placed{span, {span.left, vowel_target(model, timeline.language, span.phone, span.part), span.right}, 0, 0, 1};
+    const UnitLookup found = find_units(model, placed.key);
+    placed.backoff = found.backoff;
+    candidates[i] = found.instances->units;
+    if (options.selection == UnitSelection::FirstInstance) candidates[i].resize(1);
+    const double lo = std::min(span.bounds[0], i > 0 && overlaps[i - 1].joined ? overlaps[i - 1].lo : span.bounds[0]);
+    const double hi = std::max(span.bounds[3], i + 1 < n && overlaps[i].joined ? overlaps[i].hi : span.bounds[3]);
+    for (uint32_t u : candidates[i])
+      warped[i].push_back(warp(model.units.at(u), span.bounds, grid_floor(lo) - 1, grid_ceil(hi) + 1, options.max_stretch));
+    counts[i] = candidates[i].size();
+    motion.units.push_back(std::move(placed));
+  }
+
+  const double tau2 = options.gradient_time_scale * options.gradient_time_scale;
+  std::vector<OverlapTerms> terms;
+  for (size_t i = 0; i + 1 < n; ++i) terms.push_back(overlap_terms(warped[i], warped[i + 1], overlaps[i], tau2));
+
+  std::vector<double> scales(n, 1.0);
+  std::vector<size_t> choice;
+  for (int round = 0; round < kMaxSelectionRounds; ++round) {
+    std::vector<size_t> next = best_instances(counts, terms, scales);
+    if (next == choice) break;
+    choice = std::move(next);
+    const ScaleProblem problem = scale_problem(terms, choice, counts, options.scale_prior);
+    scales = options.solver == ScaleSolver::Exact ? solve_scales_exact(problem) : solve_scales_gradient_descent(problem);
+  }
+  motion.cost = scale_cost(scale_problem(terms, choice, counts, options.scale_prior), scales);
+  for (size_t i = 0; i < n; ++i) motion.units[i].unit = candidates[i][choice[i]], motion.units[i].scale = scales[i];
+
+  // Cross-fade the scaled units into one trajectory over the timeline.
+  const long first = grid_floor(timeline.segments.front().start), last = grid_ceil(timeline.segments.back().end);
+  const size_t length = static_cast<size_t>(last - first + 1);
+  std::vector<LipSample> sum(length);
+  std::vector<double> weight(length, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const bool joined_before = i > 0 && overlaps[i - 1].joined, joined_after = i + 1 < n && overlaps[i].joined;
+    const double own_lo = joined_before ? overlaps[i - 1].lo : spans[i].bounds[0];
+    const double own_hi = joined_after ? overlaps[i].hi : spans[i].bounds[3];
+    const WarpedUnit& x = warped[i][choice[i]];
+    for (long k = std::max(first, grid_ceil(own_lo)); k <= std::min(last, grid_floor(own_hi)); ++k) {
+      const double t = grid_time(k);
+      double share = 1;
+      if (joined_before) share *= raised_cosine((t - overlaps[i - 1].lo) / (overlaps[i - 1].hi - overlaps[i - 1].lo));
+      if (joined_after) share *= 1 - raised_cosine((t - overlaps[i].lo) / (overlaps[i].hi - overlaps[i].lo));
+      const LipSample& v = x.at(k);
+      const size_t g = static_cast<size_t>(k - first);
+      sum[g].width += share * scales[i] * v.width;
+      sum[g].height += share * scales[i] * v.height;
+      weight[g] += share;
+    }
+  }
+  std::vector<bool> covered(length);
+  for (size_t g = 0; g < length; ++g) {
+    covered[g] = weight[g] > 1e-9;
+    if (covered[g]) sum[g] = {sum[g].width / weight[g], sum[g].height / weight[g]};
+  }
+  relax_in_pauses(sum, covered, first, options.relax_seconds);
+  motion.trajectory = {grid_time(first), kLipMotionRate, std::move(sum)};
+  if (options.enforce_bilabial_closure)
+    motion.enforced_closures = enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height);
+  return motion;
+}
+
+}  // namespace vocalip

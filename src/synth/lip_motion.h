@@ -1,0 +1,76 @@
+#pragma once
+// Lip-motion estimation (the poster's eq. 1). Each vocalic span of the timeline (model/vocalic_units.h) gets
+// one unit instance j_i of its key (with back-off) and a scale a_i; each of the unit's three parts is
+// time-warped onto the span's new durations. Neighbouring units overlap on the consonants between them, and
+//   E(j, a) = sum over overlaps of  integral |a_i x_i - a_{i+1} x_{i+1}|^2 + tau^2 |a_i x_i' - a_{i+1} x_{i+1}'|^2 dt
+//             + prior * sum_i (a_i - 1)^2
+// (D and G of the poster; tau = gradient_time_scale makes the two terms commensurate).
+//
+// Minimisation alternates two exact steps from a = 1: the instances by dynamic programming over the chain
+// (Viterbi; with the scales fixed, the pairwise costs are exact), then the scales by the tridiagonal solve
+// (synth/unit_scales.h). Neither step can raise E, so it stops when the instances no longer change. The first
+// round therefore picks the instances that fit best at unit scale, which is what a unit is in the data.
+//
+// The overlaps are then cross-faded (raised cosine) into one trajectory. Where no unit covers the time (pauses
+// beyond a unit's own silence context, before the first and after the last unit) the mouth relaxes to neutral
+// within relax_seconds, so it is closed in long pauses and only dips in short ones.
+#include <cstdint>
+#include <vector>
+
+#include "core/timeline.h"
+#include "model/unit_model.h"
+#include "model/vocalic_units.h"
+#include "synth/lip_trajectory.h"
+
+namespace vocalip {
+
+// Internal sample rate of the estimated trajectory (the lips move below 10 Hz; 100 Hz resolves phone edges).
+inline constexpr double kLipMotionRate = 100;
+
+enum class UnitSelection { Viterbi, FirstInstance };  // FirstInstance: the ablation without unit selection
+enum class ScaleSolver { Exact, GradientDescent };     // GradientDescent: the poster's solver, as an ablation
+
+struct LipMotionOptions {
+  UnitSelection selection = UnitSelection::Viterbi;
+  ScaleSolver solver = ScaleSolver::Exact;
+  double scale_prior = 0.02;           // model units^2 * s: about the overlap cost of a 10 % scale change
+  double gradient_time_scale = 0.04;   // s
+  // A part is stretched at most this much; beyond that it plays at this stretch and holds (the vowel in its
+  // middle, a context at its far end), because a long vowel is a held mouth, not a slow-motion one.
+  double max_stretch = 2.5;
+  double min_overlap = 0.04;    // s: neighbours closer than this still cross-fade over at least this long
+  double relax_seconds = 0.15;  // s: from any opening to neutral in a pause
+  // Bilabials must close the mouth. The units carry the closure where the data does; where the estimate
+  // stays above closed_height through a p/b/m segment, its height is pulled to 0 over the segment's middle.
+  bool enforce_bilabial_closure = true;
+  double closed_height = 0.1;  // model units
+};
+
+struct PlacedUnit {
+  VocalicSpan span;
+  UnitKey key;      // as requested, with the model's vowel target
+  int backoff = 0;  // of the key whose instances were used (UnitLookup::backoff)
+  uint32_t unit = 0;  // index into UnitModel::units
+  double scale = 1;
+};
+
+struct LipMotion {
+  LipTrajectory trajectory;  // at kLipMotionRate, covering the timeline
+  std::vector<PlacedUnit> units;
+  double cost = 0;           // E at the chosen instances and scales
+  std::vector<size_t> enforced_closures;  // timeline segments whose closure had to be enforced
+};
+
+// Throws Error for timelines check_timeline() rejects and for vowels the model has no unit for.
+LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, const LipMotionOptions& options = {});
+
+// Rising raised-cosine cross-fade: 0 at u <= 0, 1 at u >= 1, smooth in between.
+double raised_cosine(double u);
+
+// How much of the opening is left at time t near a bilabial segment whose closure is enforced: 0 over the
+// segment's middle half, back to 1 within kClosureRampSeconds outside it (about the fastest lip closing in
+// the GRID tracks).
+inline constexpr double kClosureRampSeconds = 0.06;
+double closure_factor(double t, const PhoneSegment& bilabial);
+
+}  // namespace vocalip

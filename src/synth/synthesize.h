@@ -1,0 +1,39 @@
+#pragma once
+// The synthesis stage: phoneme timeline + unit model -> lip motion (eq. 1) -> blend weights (eq. 2).
+// A pure function over plain data: no global state, safe to call from many threads with one shared const
+// model.
+#include <vector>
+
+#include "core/timeline.h"
+#include "model/unit_model.h"
+#include "synth/blend_weights.h"
+#include "synth/lip_motion.h"
+#include "synth/lip_trajectory.h"
+#include "synth/weight_track.h"
+
+namespace vocalip {
+
+inline constexpr double kMinFps = 1;
+inline constexpr double kMaxFps = 240;
+
+struct SynthesisOptions {
+  double fps = 30;  // output frame rate, kMinFps .. kMaxFps
+  LipMotionOptions motion;
+  BlendOptions blend;
+  // Rig shapes beyond the five vowels, e.g. {"closed", {0, -0.05}, {"bilabial"}} or a f/v shape on
+  // "labiodental" segments. Their weights follow the vowels' in the track.
+  std::vector<BlendTarget> extra_targets;
+};
+
+struct SynthesisResult {
+  LipMotion motion;                  // eq. 1: the estimated trajectory at kLipMotionRate and its units
+  std::vector<BlendTarget> targets;  // the K_n the weights refer to, in weight-track order
+  WeightTrack weights;               // eq. 2, frame k at k / fps, from 0 to the end of the timeline
+  LipTrajectory lip;                 // the estimated trajectory at the same frames
+  LipTrajectory reproduction;        // sum_n K_n w_n at the same frames: the lips the weights show
+};
+
+// Throws Error for an fps out of range, invalid extra targets, and everything estimate_lip_motion rejects.
+SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, const SynthesisOptions& options = {});
+
+}  // namespace vocalip
