@@ -257,8 +257,12 @@ void print_speed(Aligner& aligner, const EnglishFrontEnd& english, const std::ve
 }
 
 // One long utterance: the given ones back to back (with their own pauses) until minutes are reached.
+// Peak memory then includes this audio (4 bytes a sample), reserved at once.
 Utterance repeated(const std::vector<Utterance>& utterances, double minutes) {
+  size_t samples = 0;
+  for (const auto& u : utterances) samples += u.audio.samples.size();
   Utterance joined;
+  joined.audio.samples.reserve((size_t(minutes * 60 * kAlignSampleRate) / samples + 1) * samples);
   while (joined.audio.duration() < minutes * 60)
     for (const auto& u : utterances) {
       joined.audio.samples.insert(joined.audio.samples.end(), u.audio.samples.begin(), u.audio.samples.end());
@@ -357,9 +361,12 @@ int main(int argc, char** argv) try {
   std::printf("|%s|-------|------------|-----------|-----------|---------|---------|-----------|---------|\n",
               std::string(36, '-').c_str());
   print_speed(aligner, english, books, "LibriVox (pocketsphinx-testdata)", model_seconds);
-  if (options.long_minutes > 0)
-    print_speed(aligner, english, {repeated(books, options.long_minutes)},
+  if (options.long_minutes > 0) {
+    std::vector<Utterance> long_input;
+    long_input.push_back(repeated(books, options.long_minutes));
+    print_speed(aligner, english, long_input,
                 "LibriVox repeated to " + std::to_string(int(options.long_minutes)) + " min", model_seconds);
+  }
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "alignment_accuracy: %s\n", e.what());
