@@ -327,11 +327,11 @@ int AcousticModel::score(std::span<const float> samples, const std::function<con
     frames += processed;
   }
   acmod_end_utt(acmod);
-  bitvec_t* active = reinterpret_cast<const AcmodLayout*>(acmod)->active_senones;
+  bitvec_t* active = select_senones_ ? reinterpret_cast<const AcmodLayout*>(acmod)->active_senones : nullptr;
   int scored = 0;
   for (; scored < frames; ++scored) {
     const std::vector<int>& senones = wanted();
-    if (select_senones_) {
+    if (active) {
       acmod_clear_active(acmod);
       for (int senone : senones) bitvec_set(active, senone);
     }
