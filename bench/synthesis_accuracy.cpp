@@ -2,7 +2,10 @@
 // split, synthesises every validation utterance from its timeline, and compares with the measured lips,
 // normalised the same way as the model's units. Prints one table; every row comes from this one run.
 //
-//   synthesis_accuracy [--grid DIR]
+//   synthesis_accuracy [--grid DIR] [--development]
+//
+// --development is for choosing parameters without looking at the validation split: it trains on the
+// training split minus every 10th utterance (positions 4, 14, ...) and evaluates on those only.
 //
 // Sets: held-out s1 sentences (normalised with the model's s1 neutral and range), and the held-out speakers
 // s26 and s31, each normalised with its own neutral and range (computed by the model's training code from
@@ -231,31 +234,44 @@ std::string fixed(double v, int digits) {
 
 int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid";
+  bool development = false;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc) grid = argv[++i];
+    else if (arg == "--development") development = true;
     else {
-      std::cerr << "usage: synthesis_accuracy [--grid DIR]\n";
+      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development]\n";
       return 2;
     }
   }
   try {
     const auto clock_start = std::chrono::steady_clock::now();
-    std::vector<TrainingUtterance> training;
-    for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::Training)) training.push_back(load_grid_utterance(grid, id));
+    std::vector<TrainingUtterance> training, development_set;
+    const auto training_ids = grid_utterances(grid, GridSplit::Training);
+    for (size_t i = 0; i < training_ids.size(); ++i)
+      (development && i % 10 == 4 ? development_set : training).push_back(load_grid_utterance(grid, training_ids[i]));
     const UnitModel model = train_model(training);
     const SpeakerModel& s1 = model.speakers.at(0);
     const double closed_level = closed_level_of(training, s1);
 
     std::map<std::string, std::vector<Utterance>> sets;
-    for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSentences)) {
-      TrainingUtterance data = load_grid_utterance(grid, id);
-      Measured m = normalise(data.lips, s1);
-      sets["s1 held-out"].push_back({"s1 held-out", std::move(data), std::move(m)});
+    const std::string s1_set = development ? "s1 development" : "s1 held-out";
+    if (development) {
+      for (TrainingUtterance& data : development_set) {
+        Measured m = normalise(data.lips, s1);
+        sets[s1_set].push_back({s1_set, std::move(data), std::move(m)});
+      }
+    } else {
+      for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSentences)) {
+        TrainingUtterance data = load_grid_utterance(grid, id);
+        Measured m = normalise(data.lips, s1);
+        sets[s1_set].push_back({s1_set, std::move(data), std::move(m)});
+      }
     }
     std::map<std::string, std::vector<TrainingUtterance>> by_speaker;
-    for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSpeakers))
-      by_speaker[id.speaker].push_back(load_grid_utterance(grid, id));
+    if (!development)
+      for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSpeakers))
+        by_speaker[id.speaker].push_back(load_grid_utterance(grid, id));
     for (auto& [speaker, utterances] : by_speaker) {
       // The speaker's own neutral and range, by the same code that normalises training speakers.
       const SpeakerModel own = train_model(utterances).speakers.at(0);
@@ -280,8 +296,9 @@ int main(int argc, char** argv) {
         {"ablation: no closure enforcement", [&](const Timeline& t) { return from_synthesis(t, model, no_enforcement); }},
     };
 
-    std::printf("Synthesis accuracy on GRID validation (model: %zu training utterances of s1, %zu units; closed level %.3f)\n",
-                training.size(), model.units.size(), closed_level);
+    std::printf("Synthesis accuracy on the GRID %s (model: %zu training utterances of s1, %zu units; closed level %.3f)\n",
+                development ? "development split of the training data" : "validation split", training.size(),
+                model.units.size(), closed_level);
     std::printf("traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve\n\n");
     std::printf("| set | method | r height traj | r height shown | r width traj | r width shown | RMSE height traj | RMSE height shown | RMSE width traj | RMSE width shown | closure traj | closure shown |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -300,8 +317,9 @@ int main(int argc, char** argv) {
                   fixed(100 * measured_closure_rate(set, closed_level), 1).c_str());
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-    std::printf("\n%zu + %zu + %zu validation utterances; whole run %.1f s\n", sets["s1 held-out"].size(), sets["s26"].size(),
-                sets["s31"].size(), seconds);
+    std::printf("\n");
+    for (const auto& [name, set] : sets) std::printf("%s: %zu utterances; ", name.c_str(), set.size());
+    std::printf("whole run %.1f s\n", seconds);
   } catch (const Error& e) {
     std::cerr << "synthesis_accuracy: " << e.what() << "\n";
     return 1;

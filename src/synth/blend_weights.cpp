@@ -1,6 +1,7 @@
 #include "synth/blend_weights.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "model/vocalic_units.h"
@@ -16,18 +17,31 @@ constexpr double kSupportSigmas = 4;
 // explains the same stretch): such amplitudes shrink to 0 instead of drifting.
 constexpr double kAmplitudeRidge = 1e-4;
 constexpr double kTargetQuantile = 0.9;
-constexpr double kInitialDamping = 1e-3;
-constexpr double kMaxDamping = 1e8;
-constexpr double kRelativeTolerance = 1e-7;
+// The fit sees the trajectory at this rate: lips move below 10 Hz, and the narrowest Gaussian (min_sigma,
+// 30 ms) still spans several samples.
+constexpr double kFitRate = 50;
+constexpr double kInitialDamping = 1e-3;  // relative to the largest curvature
+constexpr double kMaxDamping = 1e12;
+constexpr double kMinCurvature = 1e-12;
+constexpr double kRelativeTolerance = 1e-6;
 
 double dot(const LipSample& a, const LipSample& b) { return a.width * b.width + a.height * b.height; }
 
+// A Gaussian of the fit. The solver works on unconstrained coordinates that map smoothly into the bounds
+// (a logistic per parameter), so Levenberg-Marquardt never has to clip a step: A = s(alpha),
+// p = lo + (hi - lo) s(beta), sigma = min + (max - min) s(gamma).
 struct Component {
   size_t target = 0;
   LipSample shape;
   double lo = 0, hi = 0;  // bounds of the centre
+  double free[3] = {0, 0, 0};  // alpha, beta, gamma
   double amplitude = 0, centre = 0, sigma = 0;
 };
+
+double logistic(double v) { return 1 / (1 + std::exp(-v)); }
+double logit(double u) { return std::log(u / (1 - u)); }
+// Starting values just inside the bounds: the logistic's slope vanishes at the bounds themselves.
+double inside(double u) { return std::clamp(u, 0.02, 0.98); }
 
 double gaussian(double t, double centre, double sigma) {
   const double z = (t - centre) / sigma;
@@ -38,42 +52,69 @@ double gaussian(double t, double centre, double sigma) {
 class WindowFit {
  public:
   WindowFit(const LipTrajectory& x, size_t begin, size_t end, const BlendOptions& options)
-      : x_(x), begin_(begin), end_(end), options_(options), reach_(kSupportSigmas * options.max_sigma) {}
+      : x_(x), begin_(begin), end_(end), options_(options), max_reach_(kSupportSigmas * options.max_sigma) {}
 
+  void set_bounded(Component& c) const {
+    c.amplitude = logistic(c.free[0]);
+    c.centre = c.lo + (c.hi - c.lo) * logistic(c.free[1]);
+    c.sigma = options_.min_sigma + (options_.max_sigma - options_.min_sigma) * logistic(c.free[2]);
+  }
+
+  void start(Component& c, double amplitude, double centre, double sigma) const {
+    c.free[0] = logit(inside(amplitude));
+    c.free[1] = logit(inside((centre - c.lo) / (c.hi - c.lo)));
+    c.free[2] = logit(inside((sigma - options_.min_sigma) / (options_.max_sigma - options_.min_sigma)));
+    set_bounded(c);
+  }
+
+  // Levenberg-Marquardt with Nielsen's damping update, on the iteratively reweighted soft-L1 problem.
   void fit(std::vector<Component>& components) const {
     if (components.empty()) return;
     const size_t band = 3 * component_band(components) + 2;
     std::vector<LipSample> model;
     double cost = robust_cost(components, model);
-    double damping = kInitialDamping;
-    for (int iteration = 0; iteration < options_.max_iterations && damping < kMaxDamping; ++iteration) {
+    double damping = -1, growth = 2;
+    for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
       SymmetricBandMatrix normal(3 * components.size(), band);
-      std::vector<double> step;
-      normal_equations(components, model, normal, step);
-      for (size_t i = 0; i < normal.size(); ++i) normal.at(i, i) += damping * (normal.at(i, i) + 1e-9);
+      std::vector<double> rhs;
+      normal_equations(components, model, normal, rhs);
+      if (damping < 0) {
+        double largest = 0;
+        for (size_t i = 0; i < normal.size(); ++i) largest = std::max(largest, normal.at(i, i));
+        damping = kInitialDamping * largest;
+      }
+      std::vector<double> diagonal(normal.size());
+      for (size_t i = 0; i < normal.size(); ++i) {
+        diagonal[i] = std::max(normal.at(i, i), kMinCurvature);
+        normal.at(i, i) += damping * diagonal[i];
+      }
+      std::vector<double> step = rhs;
       if (!cholesky_solve(normal, step)) {
-        damping *= 4;
+        damping *= growth, growth *= 2;
         continue;
       }
+      double predicted = 0;
+      for (size_t i = 0; i < step.size(); ++i) predicted += step[i] * (rhs[i] + damping * diagonal[i] * step[i]);
       std::vector<Component> trial = components;
       for (size_t g = 0; g < trial.size(); ++g) {
-        Component& c = trial[g];
-        c.amplitude = std::clamp(c.amplitude + step[3 * g], 0.0, 1.0);
-        c.centre = std::clamp(c.centre + step[3 * g + 1], c.lo, c.hi);
-        c.sigma = std::clamp(c.sigma + step[3 * g + 2], options_.min_sigma, options_.max_sigma);
+        for (int j = 0; j < 3; ++j) trial[g].free[j] += step[3 * g + j];
+        set_bounded(trial[g]);
       }
       std::vector<LipSample> trial_model;
       const double trial_cost = robust_cost(trial, trial_model);
-      if (!(trial_cost < cost)) {
-        damping *= 4;
+      const double gain = predicted > 0 ? (cost - trial_cost) / predicted : -1;
+      if (gain <= 0) {
+        damping *= growth, growth *= 2;
+        if (damping > kMaxDamping) break;
         continue;
       }
-      const double gain = (cost - trial_cost) / std::max(cost, 1e-12);
+      const bool settled = cost - trial_cost < kRelativeTolerance * cost;
       components = std::move(trial);
       model = std::move(trial_model);
       cost = trial_cost;
-      damping = std::max(damping / 3, 1e-9);
-      if (gain < kRelativeTolerance) break;
+      damping *= std::max(1.0 / 3, 1 - std::pow(2 * gain - 1, 3));
+      growth = 2;
+      if (settled) break;
     }
   }
 
@@ -83,17 +124,18 @@ class WindowFit {
     size_t band = 0, h = 0;
     for (size_t g = 0; g < components.size(); ++g) {
       h = std::max(h, g);
-      while (h + 1 < components.size() && components[h + 1].lo - reach_ <= components[g].hi + reach_) ++h;
+      while (h + 1 < components.size() && components[h + 1].lo - max_reach_ <= components[g].hi + max_reach_) ++h;
       band = std::max(band, h - g);
     }
     return band;
   }
 
-  // Sample indices a component at `centre` reaches, within the window.
-  std::pair<size_t, size_t> support(double centre) const {
-    const double first = std::ceil((centre - reach_ - x_.start_time) * x_.sample_rate);
-    const double last = std::floor((centre + reach_ - x_.start_time) * x_.sample_rate);
-    const size_t lo = static_cast<size_t>(std::max(first, static_cast<double>(begin_)));
+  // Sample indices a component reaches, within the window.
+  std::pair<size_t, size_t> support(const Component& c) const {
+    const double reach = kSupportSigmas * c.sigma;
+    const double first = std::ceil((c.centre - reach - x_.start_time) * x_.sample_rate);
+    const double last = std::floor((c.centre + reach - x_.start_time) * x_.sample_rate);
+    const size_t lo = static_cast<size_t>(std::clamp(first, static_cast<double>(begin_), static_cast<double>(end_)));
     const size_t hi = static_cast<size_t>(std::clamp(last + 1, static_cast<double>(lo), static_cast<double>(end_)));
     return {lo, hi};
   }
@@ -101,7 +143,7 @@ class WindowFit {
   double robust_cost(const std::vector<Component>& components, std::vector<LipSample>& model) const {
     model.assign(end_ - begin_, {});
     for (const Component& c : components) {
-      const auto [lo, hi] = support(c.centre);
+      const auto [lo, hi] = support(c);
       for (size_t k = lo; k < hi; ++k) {
         const double w = c.amplitude * gaussian(x_.time(k), c.centre, c.sigma);
         model[k - begin_].width += w * c.shape.width;
@@ -117,26 +159,36 @@ class WindowFit {
     return cost;
   }
 
-  // Gauss-Newton normal equations of the reweighted problem: H step = rhs (lower band of H).
+  // Gauss-Newton normal equations of the reweighted problem, in the free coordinates: H step = rhs, where
+  // rhs is minus half the cost's gradient and H (lower band) half its Gauss-Newton Hessian.
   void normal_equations(const std::vector<Component>& components, const std::vector<LipSample>& model,
                         SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
     rhs.assign(3 * components.size(), 0.0);
     const double d2 = options_.loss_scale * options_.loss_scale;
+    // Chain factors of the logistic maps: d(A, p, sigma) / d(alpha, beta, gamma).
+    std::vector<std::array<double, 3>> chain(components.size());
+    for (size_t g = 0; g < components.size(); ++g) {
+      const Component& c = components[g];
+      const double sa = c.amplitude, sb = logistic(c.free[1]), sc = logistic(c.free[2]);
+      chain[g] = {sa * (1 - sa), (c.hi - c.lo) * sb * (1 - sb), (options_.max_sigma - options_.min_sigma) * sc * (1 - sc)};
+    }
     struct Active {
       size_t index;
-      double u[3];  // d(A phi)/dA, d/dp, d/dsigma
+      double u[3];  // d(A phi) / d(alpha, beta, gamma)
     };
     std::vector<Active> active;
     size_t first_candidate = 0;
     for (size_t k = begin_; k < end_; ++k) {
       const double t = x_.time(k);
-      while (first_candidate < components.size() && components[first_candidate].hi + reach_ < t) ++first_candidate;
+      while (first_candidate < components.size() && components[first_candidate].hi + max_reach_ < t) ++first_candidate;
       active.clear();
-      for (size_t g = first_candidate; g < components.size() && components[g].lo - reach_ <= t; ++g) {
+      for (size_t g = first_candidate; g < components.size() && components[g].lo - max_reach_ <= t; ++g) {
         const Component& c = components[g];
-        if (std::abs(t - c.centre) > reach_) continue;
-        const double phi = gaussian(t, c.centre, c.sigma), z = (t - c.centre) / c.sigma;
-        active.push_back({g, {phi, c.amplitude * phi * z / c.sigma, c.amplitude * phi * z * z / c.sigma}});
+        const double z = (t - c.centre) / c.sigma;
+        if (std::abs(z) > kSupportSigmas) continue;
+        const double phi = std::exp(-0.5 * z * z);
+        active.push_back({g, {chain[g][0] * phi, chain[g][1] * c.amplitude * phi * z / c.sigma,
+                              chain[g][2] * c.amplitude * phi * z * z / c.sigma}});
       }
       if (active.empty()) continue;
       const LipSample r{x_.samples[k].width - model[k - begin_].width, x_.samples[k].height - model[k - begin_].height};
@@ -160,15 +212,16 @@ class WindowFit {
       }
     }
     for (size_t g = 0; g < components.size(); ++g) {
-      normal.at(3 * g, 3 * g) += kAmplitudeRidge;
-      rhs[3 * g] -= kAmplitudeRidge * components[g].amplitude;
+      const double da = chain[g][0];
+      normal.at(3 * g, 3 * g) += kAmplitudeRidge * da * da;
+      rhs[3 * g] -= kAmplitudeRidge * components[g].amplitude * da;
     }
   }
 
   const LipTrajectory& x_;
   size_t begin_, end_;
   const BlendOptions& options_;
-  double reach_;
+  double max_reach_;
 };
 
 double quantile(std::vector<double> values, double q) {
@@ -224,9 +277,12 @@ std::vector<BlendSegment> blend_segments(const Timeline& timeline, const UnitMod
   return out;
 }
 
-BlendFit fit_blend_weights(const LipTrajectory& trajectory, const std::vector<BlendSegment>& segments,
+BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<BlendSegment>& segments,
                            const std::vector<BlendTarget>& targets, double fps, double duration,
                            const BlendOptions& options) {
+  const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(estimate.sample_rate / kFitRate)));
+  LipTrajectory trajectory{estimate.start_time, estimate.sample_rate / static_cast<double>(stride), {}};
+  for (size_t k = 0; k < estimate.samples.size(); k += stride) trajectory.samples.push_back(estimate.samples[k]);
   const double reach = kSupportSigmas * options.max_sigma;
   // Windows meet in the middle of pauses long enough that no Gaussian of one reaches a sample of the next:
   // fitting them one by one is then exactly the fit of the whole.
@@ -235,6 +291,7 @@ BlendFit fit_blend_weights(const LipTrajectory& trajectory, const std::vector<Bl
     if (s.group == kPause && s.end - s.start >= 2 * reach) splits.push_back((s.start + s.end) / 2);
 
   std::vector<std::vector<Component>> windows(splits.size() + 1);
+  std::vector<std::vector<std::array<double, 3>>> starts(splits.size() + 1);  // amplitude, centre, sigma
   for (const BlendSegment& s : segments) {
     const double length = s.end - s.start;
     const size_t window = static_cast<size_t>(std::upper_bound(splits.begin(), splits.end(), (s.start + s.end) / 2) - splits.begin());
@@ -250,9 +307,8 @@ BlendFit fit_blend_weights(const LipTrajectory& trajectory, const std::vector<Bl
         c.shape = target.shape;
         c.lo = s.start + m * share;
         c.hi = c.lo + share;
-        c.centre = (c.lo + c.hi) / 2;
-        c.sigma = std::clamp(share / 2, options.min_sigma, options.max_sigma);
-        c.amplitude = std::clamp(dot(trajectory.at(c.centre), target.shape) / norm2, 0.0, 1.0);
+        const double centre = (c.lo + c.hi) / 2;
+        starts[window].push_back({dot(trajectory.at(centre), target.shape) / norm2, centre, share / 2});
         windows[window].push_back(c);
       }
     }
@@ -268,13 +324,15 @@ BlendFit fit_blend_weights(const LipTrajectory& trajectory, const std::vector<Bl
     const size_t end = w == splits.size() ? trajectory.samples.size() : sample_index(trajectory, splits[w]);
     // Components are placed in segment order and, within a segment, per target; ordering by their bounds
     // keeps the normal equations banded.
+    const WindowFit fit(trajectory, begin, end, options);
+    for (size_t g = 0; g < windows[w].size(); ++g) fit.start(windows[w][g], starts[w][g][0], starts[w][g][1], starts[w][g][2]);
     std::stable_sort(windows[w].begin(), windows[w].end(), [](const Component& a, const Component& b) { return a.lo < b.lo; });
-    WindowFit(trajectory, begin, end, options).fit(windows[w]);
+    fit.fit(windows[w]);
     for (const Component& c : windows[w]) {
       out.components.push_back({c.target, c.amplitude, c.centre, c.sigma});
       auto& weight = out.weights.weights[c.target];
-      const double first = std::max(0.0, std::ceil((c.centre - reach) * fps));
-      for (size_t k = static_cast<size_t>(first); k < frames && static_cast<double>(k) / fps <= c.centre + reach; ++k)
+      const double first = std::max(0.0, std::ceil((c.centre - kSupportSigmas * c.sigma) * fps));
+      for (size_t k = static_cast<size_t>(first); k < frames && static_cast<double>(k) / fps <= c.centre + kSupportSigmas * c.sigma; ++k)
         weight[k] += c.amplitude * gaussian(static_cast<double>(k) / fps, c.centre, c.sigma);
     }
   }

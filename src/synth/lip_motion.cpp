@@ -36,6 +36,15 @@ double grid_time(long k) { return static_cast<double>(k) * kStep; }
 
 double dot(const LipSample& a, const LipSample& b) { return a.width * b.width + a.height * b.height; }
 
+double target_cost(const Unit& unit, const VocalicSpan& span, const LipMotionOptions& options) {
+  double cost = unit.phone == span.phone && unit.phone_part == span.part ? 0 : options.phone_mismatch_cost;
+  for (int part = 0; part < 3; ++part) {
+    const double source = unit.durations[part], target = span.duration(part);
+    if (source >= kMinSourceSeconds && target > 0) cost += options.duration_mismatch_cost * std::pow(std::log(target / source), 2);
+  }
+  return cost;
+}
+
 // Normalised time in [0, 1] of part `part` at offset u from its start, when the source part lasted `source`
 // seconds and the new one lasts `target` seconds (see LipMotionOptions::max_stretch).
 double part_time(int part, double u, double source, double target, double max_stretch) {
@@ -110,11 +119,21 @@ Overlap overlap_of(const VocalicSpan& left, const VocalicSpan& right, double min
   return {true, centre - half, centre + half};
 }
 
-// The inner product of eq. 1 over [lo, hi]: value term (D) plus derivative term (G).
-double inner(const WarpedUnit& x, const WarpedUnit& y, const Overlap& overlap, double tau2) {
+// A unit's values and derivatives on the grid points of one overlap.
+struct OverlapSamples {
+  std::vector<LipSample> value, slope;
+};
+
+OverlapSamples overlap_samples(const WarpedUnit& x, const Overlap& overlap) {
+  OverlapSamples out;
+  for (long k = grid_ceil(overlap.lo); k <= grid_floor(overlap.hi); ++k) out.value.push_back(x.at(k)), out.slope.push_back(x.slope(k));
+  return out;
+}
+
+// The inner product of eq. 1 over an overlap: value term (D) plus derivative term (G).
+double inner(const OverlapSamples& x, const OverlapSamples& y, double tau2) {
   double sum = 0;
-  for (long k = grid_ceil(overlap.lo); k <= grid_floor(overlap.hi); ++k)
-    sum += dot(x.at(k), y.at(k)) + tau2 * dot(x.slope(k), y.slope(k));
+  for (size_t k = 0; k < x.value.size(); ++k) sum += dot(x.value[k], y.value[k]) + tau2 * dot(x.slope[k], y.slope[k]);
   return sum * kStep;
 }
 
@@ -129,10 +148,13 @@ OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vecto
                            const Overlap& overlap, double tau2) {
   OverlapTerms terms;
   if (!overlap.joined) return terms;
-  for (const WarpedUnit& x : left) terms.self_left.push_back(inner(x, x, overlap, tau2));
-  for (const WarpedUnit& y : right) terms.self_right.push_back(inner(y, y, overlap, tau2));
-  for (const WarpedUnit& x : left)
-    for (const WarpedUnit& y : right) terms.cross.push_back(inner(x, y, overlap, tau2));
+  std::vector<OverlapSamples> x, y;
+  for (const WarpedUnit& u : left) x.push_back(overlap_samples(u, overlap));
+  for (const WarpedUnit& u : right) y.push_back(overlap_samples(u, overlap));
+  for (const OverlapSamples& a : x) terms.self_left.push_back(inner(a, a, tau2));
+  for (const OverlapSamples& b : y) terms.self_right.push_back(inner(b, b, tau2));
+  for (const OverlapSamples& a : x)
+    for (const OverlapSamples& b : y) terms.cross.push_back(inner(a, b, tau2));
   return terms;
 }
 
@@ -143,19 +165,21 @@ double pair_cost(const OverlapTerms& terms, size_t c, size_t d, size_t right_cou
 
 // Viterbi over the chain: the instances minimising the overlap costs at the given scales (the prior does not
 // depend on the instances). Ties go to the earlier candidate, so the choice is deterministic.
-std::vector<size_t> best_instances(const std::vector<size_t>& counts, const std::vector<OverlapTerms>& terms,
-                                   const std::vector<double>& scales) {
+std::vector<size_t> best_instances(const std::vector<size_t>& counts, const std::vector<std::vector<double>>& target_costs,
+                                   const std::vector<OverlapTerms>& terms, const std::vector<double>& scales) {
   const size_t n = counts.size();
   std::vector<std::vector<size_t>> back(n);
-  std::vector<double> cost(counts[0], 0);
+  std::vector<double> cost = target_costs[0];
   for (size_t i = 1; i < n; ++i) {
     std::vector<double> next(counts[i], std::numeric_limits<double>::infinity());
     back[i].assign(counts[i], 0);
-    for (size_t d = 0; d < counts[i]; ++d)
+    for (size_t d = 0; d < counts[i]; ++d) {
       for (size_t c = 0; c < counts[i - 1]; ++c) {
         const double total = cost[c] + pair_cost(terms[i - 1], c, d, counts[i], scales[i - 1], scales[i]);
         if (total < next[d]) next[d] = total, back[i][d] = c;
       }
+      next[d] += target_costs[i][d];
+    }
     cost = std::move(next);
   }
   std::vector<size_t> choice(n);
@@ -242,6 +266,7 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   std::vector<std::vector<uint32_t>> candidates(n);
   std::vector<std::vector<WarpedUnit>> warped(n);
   std::vector<size_t> counts(n);
+  std::vector<std::vector<double>> target_costs(n);
   for (size_t i = 0; i < n; ++i) {
     const VocalicSpan& span = spans[i];
     PlacedUnit placed{span, {span.left, vowel_target(model, timeline.language, span.phone, span.part), span.right}, 0, 0, 1};
@@ -251,6 +276,7 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     if (options.selection == UnitSelection::FirstInstance) candidates[i].resize(1);
     const double lo = std::min(span.bounds[0], i > 0 && overlaps[i - 1].joined ? overlaps[i - 1].lo : span.bounds[0]);
     const double hi = std::max(span.bounds[3], i + 1 < n && overlaps[i].joined ? overlaps[i].hi : span.bounds[3]);
+    for (uint32_t u : candidates[i]) target_costs[i].push_back(target_cost(model.units.at(u), span, options));
     for (uint32_t u : candidates[i])
       warped[i].push_back(warp(model.units.at(u), span.bounds, grid_floor(lo) - 1, grid_ceil(hi) + 1, options.max_stretch));
     counts[i] = candidates[i].size();
@@ -264,13 +290,14 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   std::vector<double> scales(n, 1.0);
   std::vector<size_t> choice;
   for (int round = 0; round < kMaxSelectionRounds; ++round) {
-    std::vector<size_t> next = best_instances(counts, terms, scales);
+    std::vector<size_t> next = best_instances(counts, target_costs, terms, scales);
     if (next == choice) break;
     choice = std::move(next);
     const ScaleProblem problem = scale_problem(terms, choice, counts, options.scale_prior);
     scales = options.solver == ScaleSolver::Exact ? solve_scales_exact(problem) : solve_scales_gradient_descent(problem);
   }
   motion.cost = scale_cost(scale_problem(terms, choice, counts, options.scale_prior), scales);
+  for (size_t i = 0; i < n; ++i) motion.cost += target_costs[i][choice[i]];
   for (size_t i = 0; i < n; ++i) motion.units[i].unit = candidates[i][choice[i]], motion.units[i].scale = scales[i];
 
   // Cross-fade the scaled units into one trajectory over the timeline.

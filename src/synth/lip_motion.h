@@ -4,7 +4,9 @@
 // time-warped onto the span's new durations. Neighbouring units overlap on the consonants between them, and
 //   E(j, a) = sum over overlaps of  integral |a_i x_i - a_{i+1} x_{i+1}|^2 + tau^2 |a_i x_i' - a_{i+1} x_{i+1}'|^2 dt
 //             + prior * sum_i (a_i - 1)^2
-// (D and G of the poster; tau = gradient_time_scale makes the two terms commensurate).
+// (D and G of the poster; tau = gradient_time_scale makes the two terms commensurate). Unit selection adds a
+// target cost per instance (another phone of the same vowel target, timing far from the instance's own),
+// as unit-selection synthesis does; it does not depend on a, so the scale problem stays eq. 1's.
 //
 // Minimisation alternates two exact steps from a = 1: the instances by dynamic programming over the chain
 // (Viterbi; with the scales fixed, the pairwise costs are exact), then the scales by the tridiagonal solve
@@ -33,13 +35,18 @@ enum class ScaleSolver { Exact, GradientDescent };     // GradientDescent: the p
 struct LipMotionOptions {
   UnitSelection selection = UnitSelection::Viterbi;
   ScaleSolver solver = ScaleSolver::Exact;
-  double scale_prior = 0.02;           // model units^2 * s: about the overlap cost of a 10 % scale change
+  // Defaults chosen on a development split of the GRID training data (synthesis_accuracy --development).
+  double scale_prior = 0.1;            // model units^2 * s: a 10 % scale change costs about one poor join
   double gradient_time_scale = 0.04;   // s
   // A part is stretched at most this much; beyond that it plays at this stretch and holds (the vowel in its
   // middle, a context at its far end), because a long vowel is a held mouth, not a slow-motion one.
   double max_stretch = 2.5;
+  // Target cost of unit selection, added to eq. 1's join cost: an instance of another phone of the same
+  // target (AE for AA, the first half of AY for AA) or one warped far from its own timing fits worse.
+  double phone_mismatch_cost = 0.01;     // per unit whose source phone (or diphthong half) differs
+  double duration_mismatch_cost = 0.02;  // times sum over parts of log(new / source duration)^2
   double min_overlap = 0.04;    // s: neighbours closer than this still cross-fade over at least this long
-  double relax_seconds = 0.15;  // s: from any opening to neutral in a pause
+  double relax_seconds = 0.3;  // s: from any opening to neutral in a pause (GRID speakers relax slowly)
   // Bilabials must close the mouth. The units carry the closure where the data does; where the estimate
   // stays above closed_height through a p/b/m segment, its height is pulled to 0 over the segment's middle.
   bool enforce_bilabial_closure = true;
@@ -57,7 +64,7 @@ struct PlacedUnit {
 struct LipMotion {
   LipTrajectory trajectory;  // at kLipMotionRate, covering the timeline
   std::vector<PlacedUnit> units;
-  double cost = 0;           // E at the chosen instances and scales
+  double cost = 0;           // E (with the target cost) at the chosen instances and scales
   std::vector<size_t> enforced_closures;  // timeline segments whose closure had to be enforced
 };
 
@@ -68,9 +75,9 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
 double raised_cosine(double u);
 
 // How much of the opening is left at time t near a bilabial segment whose closure is enforced: 0 over the
-// segment's middle half, back to 1 within kClosureRampSeconds outside it (about the fastest lip closing in
-// the GRID tracks).
-inline constexpr double kClosureRampSeconds = 0.06;
+// segment's middle half, back to 1 within kClosureRampSeconds outside it (lips close or open in about that
+// time; faster would be a visible snap).
+inline constexpr double kClosureRampSeconds = 0.08;
 double closure_factor(double t, const PhoneSegment& bilabial);
 
 }  // namespace vocalip
