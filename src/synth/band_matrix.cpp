@@ -5,7 +5,7 @@
 
 namespace vocalip {
 
-bool cholesky_solve(SymmetricBandMatrix m, std::vector<double>& rhs) {
+bool cholesky_solve(SymmetricBandMatrix& m, std::vector<double>& rhs) {
   const size_t n = m.size(), band = m.band();
   // Factor in place: m becomes L with A = L L^T, same band.
   for (size_t i = 0; i < n; ++i) {

@@ -70,51 +70,51 @@ class WindowFit {
   // Levenberg-Marquardt with Nielsen's damping update, on the iteratively reweighted soft-L1 problem.
   void fit(std::vector<Component>& components) const {
     if (components.empty()) return;
-    const size_t band = 3 * component_band(components) + 2;
-    std::vector<LipSample> model;
+    const size_t size = 3 * components.size();
+    SymmetricBandMatrix normal(size, std::min(size - 1, 3 * component_band(components) + 2)), damped = normal;
+    std::vector<double> rhs, step, diagonal(size);
+    std::vector<LipSample> model, trial_model;
+    std::vector<Component> trial;
     double cost = robust_cost(components, model);
-    double damping = -1, growth = 2;
+    normal_equations(components, model, normal, rhs);
+    double largest = 0;
+    for (size_t i = 0; i < size; ++i) largest = std::max(largest, normal.at(i, i));
+    double damping = kInitialDamping * largest, growth = 2;
     for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
-      SymmetricBandMatrix normal(3 * components.size(), band);
-      std::vector<double> rhs;
-      normal_equations(components, model, normal, rhs);
-      if (damping < 0) {
-        double largest = 0;
-        for (size_t i = 0; i < normal.size(); ++i) largest = std::max(largest, normal.at(i, i));
-        damping = kInitialDamping * largest;
-      }
-      std::vector<double> diagonal(normal.size());
-      for (size_t i = 0; i < normal.size(); ++i) {
+      damped = normal;
+      for (size_t i = 0; i < size; ++i) {
         diagonal[i] = std::max(normal.at(i, i), kMinCurvature);
-        normal.at(i, i) += damping * diagonal[i];
+        damped.at(i, i) += damping * diagonal[i];
       }
-      std::vector<double> step = rhs;
-      if (!cholesky_solve(normal, step)) {
-        damping *= growth, growth *= 2;
-        continue;
+      step = rhs;
+      double predicted = -1;
+      if (cholesky_solve(damped, step)) {
+        predicted = 0;
+        for (size_t i = 0; i < size; ++i) predicted += step[i] * (rhs[i] + damping * diagonal[i] * step[i]);
       }
-      double predicted = 0;
-      for (size_t i = 0; i < step.size(); ++i) predicted += step[i] * (rhs[i] + damping * diagonal[i] * step[i]);
-      std::vector<Component> trial = components;
-      for (size_t g = 0; g < trial.size(); ++g) {
-        for (int j = 0; j < 3; ++j) trial[g].free[j] += step[3 * g + j];
-        set_bounded(trial[g]);
+      double trial_cost = cost;
+      if (predicted > 0) {
+        trial = components;
+        for (size_t g = 0; g < trial.size(); ++g) {
+          for (int j = 0; j < 3; ++j) trial[g].free[j] += step[3 * g + j];
+          set_bounded(trial[g]);
+        }
+        trial_cost = robust_cost(trial, trial_model);
       }
-      std::vector<LipSample> trial_model;
-      const double trial_cost = robust_cost(trial, trial_model);
       const double gain = predicted > 0 ? (cost - trial_cost) / predicted : -1;
-      if (gain <= 0) {
+      if (gain <= 0) {  // same point, more damping: the normal equations stay
         damping *= growth, growth *= 2;
         if (damping > kMaxDamping) break;
         continue;
       }
       const bool settled = cost - trial_cost < kRelativeTolerance * cost;
-      components = std::move(trial);
-      model = std::move(trial_model);
+      std::swap(components, trial);
+      std::swap(model, trial_model);
       cost = trial_cost;
       damping *= std::max(1.0 / 3, 1 - std::pow(2 * gain - 1, 3));
       growth = 2;
       if (settled) break;
+      normal_equations(components, model, normal, rhs);
     }
   }
 
@@ -164,6 +164,7 @@ class WindowFit {
   void normal_equations(const std::vector<Component>& components, const std::vector<LipSample>& model,
                         SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
     rhs.assign(3 * components.size(), 0.0);
+    normal.set_zero();
     const double d2 = options_.loss_scale * options_.loss_scale;
     // Chain factors of the logistic maps: d(A, p, sigma) / d(alpha, beta, gamma).
     std::vector<std::array<double, 3>> chain(components.size());

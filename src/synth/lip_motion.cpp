@@ -72,25 +72,21 @@ LipSample sample_part(const std::vector<LipPoint>& samples, double tau) {
   return {a.width + u * (b.width - a.width), a.height + u * (b.height - a.height)};
 }
 
-// A unit time-warped onto a span, on the grid t_k = k / kLipMotionRate; it holds its end values beyond the
-// sampled range.
+// A unit time-warped onto a span, on the grid t_k = k / kLipMotionRate, with its derivative; it holds its
+// end values beyond the sampled range.
 struct WarpedUnit {
   long first = 0;
-  std::vector<LipSample> values;
+  std::vector<LipSample> values, slopes;
 
   const LipSample& at(long k) const {
     const long last = first + static_cast<long>(values.size()) - 1;
     return values[static_cast<size_t>(std::clamp(k, first, last) - first)];
   }
-  LipSample slope(long k) const {
-    const LipSample& a = at(k - 1);
-    const LipSample& b = at(k + 1);
-    return {(b.width - a.width) / (2 * kStep), (b.height - a.height) / (2 * kStep)};
-  }
 };
 
 WarpedUnit warp(const Unit& unit, const std::array<double, 4>& bounds, long first, long last, double max_stretch) {
-  WarpedUnit out{first, {}};
+  WarpedUnit out;
+  out.first = first;
   out.values.reserve(static_cast<size_t>(last - first + 1));
   for (long k = first; k <= last; ++k) {
     const double t = grid_time(k);
@@ -101,6 +97,14 @@ WarpedUnit warp(const Unit& unit, const std::array<double, 4>& bounds, long firs
     const double tau = target > 0 ? part_time(part, t - bounds[part], unit.durations[part], target, max_stretch)
                                   : (t < bounds[part] ? 0.0 : 1.0);
     out.values.push_back(sample_part(unit.parts[part], tau));
+  }
+  const size_t n = out.values.size();
+  out.slopes.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const LipSample& a = out.values[k > 0 ? k - 1 : 0];
+    const LipSample& b = out.values[std::min(k + 1, n - 1)];
+    const double span = (static_cast<double>(std::min(k + 1, n - 1)) - static_cast<double>(k > 0 ? k - 1 : 0)) * kStep;
+    out.slopes[k] = {(b.width - a.width) / span, (b.height - a.height) / span};
   }
   return out;
 }
@@ -119,21 +123,14 @@ Overlap overlap_of(const VocalicSpan& left, const VocalicSpan& right, double min
   return {true, centre - half, centre + half};
 }
 
-// A unit's values and derivatives on the grid points of one overlap.
-struct OverlapSamples {
-  std::vector<LipSample> value, slope;
-};
-
-OverlapSamples overlap_samples(const WarpedUnit& x, const Overlap& overlap) {
-  OverlapSamples out;
-  for (long k = grid_ceil(overlap.lo); k <= grid_floor(overlap.hi); ++k) out.value.push_back(x.at(k)), out.slope.push_back(x.slope(k));
-  return out;
-}
-
-// The inner product of eq. 1 over an overlap: value term (D) plus derivative term (G).
-double inner(const OverlapSamples& x, const OverlapSamples& y, double tau2) {
+// The inner product of eq. 1 over an overlap: value term (D) plus derivative term (G). Both units were
+// warped over the whole overlap.
+double inner(const WarpedUnit& x, const WarpedUnit& y, const Overlap& overlap, double tau2) {
   double sum = 0;
-  for (size_t k = 0; k < x.value.size(); ++k) sum += dot(x.value[k], y.value[k]) + tau2 * dot(x.slope[k], y.slope[k]);
+  const long first = grid_ceil(overlap.lo), last = grid_floor(overlap.hi);
+  const LipSample *xv = &x.values[static_cast<size_t>(first - x.first)], *xs = &x.slopes[static_cast<size_t>(first - x.first)];
+  const LipSample *yv = &y.values[static_cast<size_t>(first - y.first)], *ys = &y.slopes[static_cast<size_t>(first - y.first)];
+  for (long k = 0; k <= last - first; ++k) sum += dot(xv[k], yv[k]) + tau2 * dot(xs[k], ys[k]);
   return sum * kStep;
 }
 
@@ -148,13 +145,10 @@ OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vecto
                            const Overlap& overlap, double tau2) {
   OverlapTerms terms;
   if (!overlap.joined) return terms;
-  std::vector<OverlapSamples> x, y;
-  for (const WarpedUnit& u : left) x.push_back(overlap_samples(u, overlap));
-  for (const WarpedUnit& u : right) y.push_back(overlap_samples(u, overlap));
-  for (const OverlapSamples& a : x) terms.self_left.push_back(inner(a, a, tau2));
-  for (const OverlapSamples& b : y) terms.self_right.push_back(inner(b, b, tau2));
-  for (const OverlapSamples& a : x)
-    for (const OverlapSamples& b : y) terms.cross.push_back(inner(a, b, tau2));
+  for (const WarpedUnit& x : left) terms.self_left.push_back(inner(x, x, overlap, tau2));
+  for (const WarpedUnit& y : right) terms.self_right.push_back(inner(y, y, overlap, tau2));
+  for (const WarpedUnit& x : left)
+    for (const WarpedUnit& y : right) terms.cross.push_back(inner(x, y, overlap, tau2));
   return terms;
 }
 
