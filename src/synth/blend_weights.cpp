@@ -67,9 +67,11 @@ class WindowFit {
     set_bounded(c);
   }
 
-  // Levenberg-Marquardt with Nielsen's damping update, on the iteratively reweighted soft-L1 problem.
+  // Levenberg-Marquardt with Nielsen's damping update, on the iteratively reweighted soft-L1 problem,
+  // from the least-squares amplitudes at the starting centres and widths.
   void fit(std::vector<Component>& components) const {
     if (components.empty()) return;
+    start_amplitudes(components);
     const size_t size = 3 * components.size();
     SymmetricBandMatrix normal(size, std::min(size - 1, 3 * component_band(components) + 2)), damped = normal;
     std::vector<double> rhs, step, diagonal(size);
@@ -119,6 +121,36 @@ class WindowFit {
   }
 
  private:
+  // With centres and widths fixed, the model is linear in the amplitudes: one banded least-squares solve.
+  void start_amplitudes(std::vector<Component>& components) const {
+    const size_t n = components.size();
+    SymmetricBandMatrix normal(n, std::min(n - 1, component_band(components)));
+    std::vector<double> rhs(n, 0.0);
+    std::vector<std::pair<size_t, double>> active;
+    size_t first_candidate = 0;
+    for (size_t k = begin_; k < end_; ++k) {
+      const double t = x_.time(k);
+      while (first_candidate < n && components[first_candidate].hi + max_reach_ < t) ++first_candidate;
+      active.clear();
+      for (size_t g = first_candidate; g < n && components[g].lo - max_reach_ <= t; ++g) {
+        const double z = (t - components[g].centre) / components[g].sigma;
+        if (std::abs(z) <= kSupportSigmas) active.push_back({g, std::exp(-0.5 * z * z)});
+      }
+      for (size_t a = 0; a < active.size(); ++a) {
+        const LipSample& ka = components[active[a].first].shape;
+        rhs[active[a].first] += active[a].second * dot(ka, x_.samples[k]);
+        for (size_t b = 0; b <= a; ++b)
+          normal.at(active[a].first, active[b].first) += active[a].second * active[b].second * dot(ka, components[active[b].first].shape);
+      }
+    }
+    for (size_t g = 0; g < n; ++g) normal.at(g, g) += kAmplitudeRidge + kMinCurvature;
+    if (!cholesky_solve(normal, rhs)) return;  // keep the projections the components started with
+    for (size_t g = 0; g < n; ++g) {
+      components[g].free[0] = logit(inside(rhs[g]));
+      set_bounded(components[g]);
+    }
+  }
+
   // How many components apart two can be and still touch the same sample.
   size_t component_band(const std::vector<Component>& components) const {
     size_t band = 0, h = 0;

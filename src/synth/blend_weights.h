@@ -40,7 +40,7 @@ struct BlendOptions {
   double max_sigma = 0.12;
   double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
   double window_split_pause = 0.6;   // s: pauses at least this long separate independent fitting windows
-  int max_iterations = 30;
+  int max_iterations = 20;
 };
 
 struct GaussianComponent {

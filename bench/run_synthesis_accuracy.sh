@@ -1,0 +1,17 @@
+#!/bin/sh
+# Builds and runs the synthesis benchmarks: the accuracy table on the GRID validation split (trains the model on
+# the training split first; about a second), then the speed of synthesis alone for 10 s, 60 s and 600 s.
+#
+#   bench/run_synthesis_accuracy.sh [--grid DIR] [--development]
+#
+# --development evaluates on a part of the training split instead (for choosing parameters) and skips the
+# speed run. BUILD_DIR (default build-bench) is the CMake build folder used. Speed is CPU time of one thread.
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD_DIR:-$here/build-bench}
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" --target synthesis_accuracy synthesis_bench -j"$(nproc)" >/dev/null
+"$build/bench/synthesis_accuracy" "$@"
+case " $* " in *" --development "*) exit 0 ;; esac
+echo
+"$build/bench/synthesis_bench" --benchmark_filter=BM_Synthesize
