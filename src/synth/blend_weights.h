@@ -5,7 +5,7 @@
 // of that vowel), each centre p_nm bounded to its own share of its segment, 0 <= A <= 1 and sigma within
 // [min_sigma, max_sigma]. The loss is soft-L1 (a smooth absolute error, as the poster's |.|), minimised by
 // Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a Gaussian reaches only
-// a few segments) and solved by banded Cholesky. The fit runs in windows split at long pauses, where nothing
+// a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than the reach of two Gaussians (8 max_sigma), where nothing
 // moves, so its cost is linear in the length of the speech.
 #include <string>
 #include <vector>
@@ -39,7 +39,6 @@ struct BlendOptions {
   double min_sigma = 0.03;
   double max_sigma = 0.12;
   double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
-  double window_split_pause = 0.6;   // s: pauses at least this long separate independent fitting windows
   int max_iterations = 20;
 };
 
