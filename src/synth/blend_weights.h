@@ -5,8 +5,8 @@
 // of that vowel), each centre p_nm bounded to its own share of its segment, 0 <= A <= 1 and sigma within
 // [min_sigma, max_sigma]. The loss is soft-L1 (a smooth absolute error, as the poster's |.|), minimised by
 // Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a Gaussian reaches only
-// a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than the reach of two Gaussians (8 max_sigma), where nothing
-// moves, so its cost is linear in the length of the speech.
+// a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than two
+// Gaussians reach (8 max_sigma), where nothing moves, so its cost is linear in the length of the speech.
 #include <string>
 #include <vector>
 
