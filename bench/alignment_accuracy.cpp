@@ -10,6 +10,16 @@
 // disagree on (a dialect vowel, an elided or inserted phone, a pause only one side has) are not scored; the
 // table says how many were.
 //
+// Japanese: Open JTalk speaks the texts of ../shared/data/ja-speech (the transcripts only, not their
+// audio) and our own sentences (bench/data/ja_sentences.txt, the set the Japanese acoustic phones of
+// data/phones/ja.tsv are tuned on); the wav is aligned with the Japanese front end's transcript and scored
+// against Open JTalk's labels, which are exact. The labels are first laid onto the transcript's phones
+// (timeline_from_open_jtalk_labels: Open JTalk's "o o" is our "o:"), then matched as above. A reference
+// boundary the labels do not have (around a phone only the transcript has, whose time is a guess) is not
+// scored. Open JTalk's own durations break down on the longest text (fleurs_ja_1837: its last 18 phones
+// last 0.5 s each, stop closures included); that sentence alone gives the errors above 0.2 s. The real
+// sample julius-segkit-sample-ja has no reference timing: its aligned phones are printed.
+//
 // Confidence: Timeline::confidence and low_confidence for every utterance with its own transcript and with
 // the next utterance's.
 //
@@ -17,6 +27,7 @@
 // pocketsphinx-testdata, model loading counted separately; optionally (--long-minutes N) a long input made
 // by repeating that speech and its transcript, with time and peak memory.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -37,6 +48,9 @@
 #include "core/tsv.h"
 #include "labels/labels.h"
 #include "text/english.h"
+#include "text/japanese.h"
+#include "timing/japanese_timing.h"
+#include "timing/open_jtalk.h"
 
 namespace fs = std::filesystem;
 using namespace vocalip;
@@ -56,7 +70,8 @@ std::string read_text(const fs::path& path) {
 struct ReferencePhone {
   double start = 0, end = 0;
   std::string label;                 // as in the reference (after joining multi-label phones)
-  std::vector<std::string> accepts;  // ARPAbet phones (or "sil") it matches; empty: never scored
+  std::vector<std::string> accepts;  // aligned phones (ARPAbet, Japanese or "sil") it matches; empty: never scored
+  bool end_known = true;             // false: the reference's time for the end is a guess (not scored)
 };
 
 class LabelMap {
@@ -179,7 +194,7 @@ BoundaryErrors score_boundaries(const std::vector<ReferencePhone>& reference, co
   result.reference_boundaries = reference.size() - 1;
   for (size_t r = 0; r + 1 < reference.size(); ++r) {
     const int a = matched[r];
-    const bool scored = a >= 0 && matched[r + 1] == a + 1;
+    const bool scored = a >= 0 && matched[r + 1] == a + 1 && reference[r].end_known;
     const double error = scored ? timeline.segments[size_t(a)].end - reference[r].end : 0;
     if (scored) result.errors.push_back(std::abs(error));
     if (verbose) {
@@ -298,6 +313,7 @@ struct Options {
   fs::path shared_data, librivox, tables;
   double long_minutes = 0;
   bool verbose = false;
+  bool japanese_only = false;
 };
 
 Options parse_options(int argc, char** argv) {
@@ -312,28 +328,18 @@ Options parse_options(int argc, char** argv) {
     else if (arg == "--librivox") options.librivox = value();
     else if (arg == "--long-minutes") options.long_minutes = std::stod(value());
     else if (arg == "--verbose") options.verbose = true;
-    else throw Error("usage: alignment_accuracy [--shared-data DIR] [--librivox DIR] [--long-minutes N] [--verbose]");
+    else if (arg == "--japanese-only") options.japanese_only = true;
+    else throw Error("usage: alignment_accuracy [--shared-data DIR] [--librivox DIR] [--long-minutes N] [--verbose] [--japanese-only]");
   }
   return options;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  const Options options = parse_options(argc, argv);
-  const EnglishFrontEnd english;
-  const double load0 = wall_seconds();
-  Aligner aligner;
-  const double model_seconds = wall_seconds() - load0;
-
-  std::printf("| %-34s | %4s | %-11s | %8s | %8s | %9s | %9s |\n", "reference", "utts", "scored/all", "<= 20 ms",
-              "<= 50 ms", "mean |err|", "median");
-  std::printf("|%s|------|-------------|----------|----------|-----------|-----------|\n", std::string(36, '-').c_str());
-
+// The English rows of the accuracy table; returns the utterances with their transcripts.
+std::vector<Utterance> print_english_accuracy(Aligner& aligner, const EnglishFrontEnd& english, const Options& options) {
   const fs::path emur = options.shared_data / "emuR-ae-andosl";
   const LabelMap emur_map(options.tables / "emur_to_arpabet.tsv", false);
   BoundaryErrors emur_errors;
-  std::vector<Utterance> all;  // every utterance with its transcript, for the confidence table
+  std::vector<Utterance> all;
   for (const auto& entry : fs::directory_iterator(emur / "wav")) {
     const std::string id = entry.path().stem().string();
     all.push_back({load_audio(entry.path()), read_text(emur / "txt" / (id + ".txt"))});
@@ -351,6 +357,113 @@ int main(int argc, char** argv) try {
       arctic_map.apply(parse_lab_intervals(read_text(arctic / "arctic_a0009_phone.lab")), "arctic_a0009");
   print_accuracy_row("cmu-arctic a0009 (HTS labels)", 1,
                      score_boundaries(arctic_reference, arctic_timeline, "a0009", options.verbose));
+  return all;
+}
+
+// ---- Japanese: speech synthesised by Open JTalk -------------------------------------------------------
+
+// The transcripts of ja-speech (not their .reading.txt romanisations), in a fixed order.
+std::vector<std::string> ja_speech_texts(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.path().extension() == ".txt" && entry.path().stem().extension() != ".reading") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> texts;
+  for (const auto& file : files) texts.push_back(read_text(file));
+  return texts;
+}
+
+// One sentence a line; # starts a comment line.
+std::vector<std::string> sentence_lines(const fs::path& file) {
+  std::vector<std::string> sentences;
+  std::istringstream lines(read_text(file));
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] != '#') sentences.push_back(line);
+  return sentences;
+}
+
+// Open JTalk's labels laid onto the transcript's phones. Where the transcript has a phone Open JTalk
+// lacks, the laid timeline gives it a duration from statistics, which moves the times after it off the
+// labels' 5 ms grid: a boundary is known only where its time is one of the labels' own.
+std::vector<ReferencePhone> open_jtalk_reference(const Timeline& labels, const Transcript& transcript) {
+  std::vector<double> label_ends;
+  for (const auto& segment : labels.segments) label_ends.push_back(segment.end);
+  auto is_label_boundary = [&](double time) {
+    const auto at = std::lower_bound(label_ends.begin(), label_ends.end(), time - 1e-6);
+    return at != label_ends.end() && *at <= time + 1e-6;
+  };
+  std::vector<ReferencePhone> reference;
+  for (const auto& segment : timeline_from_open_jtalk_labels(labels, transcript).segments)
+    reference.push_back({segment.start, segment.end, segment.phone, {segment.phone}, is_label_boundary(segment.end)});
+  return reference;
+}
+
+// A folder for the synthesised wavs, removed at the end.
+struct ScratchFolder {
+  fs::path path = fs::temp_directory_path() / ("vocalip-alignment-accuracy-" + std::to_string(::getpid()));
+  ScratchFolder() { fs::create_directories(path); }
+  ~ScratchFolder() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+};
+
+BoundaryErrors open_jtalk_errors(Aligner& aligner, const JapaneseFrontEnd& japanese, const std::vector<std::string>& texts,
+                                 const std::string& name, bool verbose) {
+  const ScratchFolder scratch;
+  BoundaryErrors errors;
+  for (size_t i = 0; i < texts.size(); ++i) {
+    const SynthesisedSpeech speech = open_jtalk_speak(texts[i], scratch.path / "speech.wav");
+    const Transcript transcript = japanese.read(texts[i]);
+    const Timeline timeline = aligner.align(load_audio(speech.wav), transcript);
+    errors.add(score_boundaries(open_jtalk_reference(speech.labels, transcript), timeline,
+                                name + std::to_string(i + 1), verbose));
+  }
+  return errors;
+}
+
+// Real speech without reference timing: that it aligns, and to what.
+void print_real_japanese_sample(Aligner& aligner, const JapaneseFrontEnd& japanese, const fs::path& dir) {
+  const Audio audio = load_audio(dir / "sample.wav");
+  const Timeline timeline = aligner.align(audio, japanese.read(read_text(dir / "sample.txt")));
+  std::printf("\njulius-segkit-sample-ja (real speech, no reference timing): %.2f s aligned, confidence %.2f%s\n ",
+              audio.duration(), timeline.confidence, timeline.low_confidence ? " (LOW)" : "");
+  for (const auto& segment : timeline.segments) std::printf(" %s %.2f-%.2f", segment.phone.c_str(), segment.start, segment.end);
+  std::printf("\n");
+}
+
+void print_japanese(Aligner& aligner, const Options& options) {
+  if (!open_jtalk_available()) {
+    std::printf("| %-34s | Open JTalk or its voice is not installed: skipped |\n", "Japanese (Open JTalk speech)");
+    return;
+  }
+  const JapaneseFrontEnd japanese;
+  const auto real_texts = ja_speech_texts(options.shared_data / "ja-speech");
+  print_accuracy_row("Open JTalk: ja-speech texts", int(real_texts.size()),
+                     open_jtalk_errors(aligner, japanese, real_texts, "ja-speech", options.verbose));
+  const auto own = sentence_lines(options.tables / "ja_sentences.txt");
+  print_accuracy_row("Open JTalk: own sentences (tuning)", int(own.size()),
+                     open_jtalk_errors(aligner, japanese, own, "own", options.verbose));
+  print_real_japanese_sample(aligner, japanese, options.shared_data / "julius-segkit-sample-ja");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Options options = parse_options(argc, argv);
+  const EnglishFrontEnd english;
+  const double load0 = wall_seconds();
+  Aligner aligner;
+  const double model_seconds = wall_seconds() - load0;
+
+  std::printf("| %-34s | %4s | %-11s | %8s | %8s | %9s | %9s |\n", "reference", "utts", "scored/all", "<= 20 ms",
+              "<= 50 ms", "mean |err|", "median");
+  std::printf("|%s|------|-------------|----------|----------|-----------|-----------|\n", std::string(36, '-').c_str());
+
+  std::vector<Utterance> all;  // every utterance with its transcript, for the confidence table
+  if (!options.japanese_only) all = print_english_accuracy(aligner, english, options);
+  print_japanese(aligner, options);
+  if (options.japanese_only) return 0;
 
   const auto books = librivox(options.librivox);
   all.insert(all.end(), books.begin(), books.end());
