@@ -60,6 +60,20 @@ std::vector<FaceBox> FaceLandmarker::detect_faces(const GrayFrame& frame) {
   return boxes;
 }
 
+bool FaceLandmarker::face_near(const GrayFrame& frame, const FaceBox& box) {
+  // The box is resampled to a little above the detector's 80-pixel window, inside a margin of a quarter box:
+  // the detector's pyramid then covers faces from about 0.6 to 1.4 times the box, offset by up to a quarter.
+  constexpr double kBoxPixels = 100, kMargin = 0.25;
+  const dlib::drectangle face(box.left, box.top, box.right, box.bottom);
+  const double side = kBoxPixels * (1 + 2 * kMargin);
+  const dlib::chip_details area(dlib::centered_drect(dlib::center(face), face.width() * (1 + 2 * kMargin),
+                                                     face.height() * (1 + 2 * kMargin)),
+                                dlib::chip_dims(static_cast<unsigned long>(side), static_cast<unsigned long>(side)));
+  dlib::array2d<unsigned char> chip;
+  dlib::extract_image_chip(to_dlib_image(frame), area, chip);
+  return !impl_->detector(chip).empty();
+}
+
 FaceShape FaceLandmarker::fit(const GrayFrame& frame, const FaceBox& box) const {
   const dlib::drectangle face(box.left, box.top, box.right, box.bottom);
   // The model reads pixels outside the face box too (the detector's box cuts through the chin and the brows):

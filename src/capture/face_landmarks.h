@@ -38,6 +38,10 @@ class FaceLandmarker {
 
   // Frontal faces found by the HOG detector, largest first.
   std::vector<FaceBox> detect_faces(const GrayFrame& frame);
+  // Whether the HOG detector sees a frontal face of about the size of `box` around it: the landmark model
+  // fits a face-like shape to anything, even a black frame, so a followed box needs this evidence. Searches
+  // only a small resampling of the box's surroundings, a fraction of the cost of detect_faces.
+  bool face_near(const GrayFrame& frame, const FaceBox& box);
   // The 68 landmarks of the face in `box`, fitted on a chip_size x chip_size resampling of the box: the
   // model's points are whole pixels of the image it sees, so the upscaled chip makes them sub-pixel in the
   // frame.

@@ -202,6 +202,7 @@ int GrayFrameReader::expected_frames() const { return impl_->expected_frames; }
 bool GrayFrameReader::next(GrayFrame& frame) {
   if (!impl_->decoder->next(*impl_->decoded)) return false;
   frame.time = impl_->frame_time();
+  frame.damaged = (impl_->decoded->flags & AV_FRAME_FLAG_CORRUPT) != 0 || impl_->decoded->decode_error_flags != 0;
   impl_->convert_to_gray(frame);
   av_frame_unref(impl_->decoded.get());
   return true;

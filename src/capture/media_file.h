@@ -16,6 +16,7 @@ struct GrayFrame {
   int width = 0;
   int height = 0;
   std::vector<unsigned char> pixels;  // row-major luma, width * height, no padding
+  bool damaged = false;  // the decoder concealed missing or broken data in this picture
 };
 
 // Reads the first video stream frame by frame. Throws for a missing file, a file that is not a video

@@ -98,27 +98,34 @@ struct BoxPlacement {
 };
 
 // Detection on the first frame and whenever a fit fails its checks; in between, each frame's box follows the
-// previous frame's nose and eyes.
+// previous frame's nose and eyes, and a followed fit counts only where the detector still sees a face there.
 class FaceTracker {
  public:
   explicit FaceTracker(FaceLandmarker& landmarker) : landmarker_(landmarker) {}
 
   std::optional<FaceShape> track(const GrayFrame& frame) {
+    if (frame.damaged) return lost();  // concealed pictures show borrowed or invented pixels, not the lips
     if (previous_) {
-      FaceShape shape = landmarker_.fit(frame, placement_.follow(*previous_));
-      if (plausible_face(shape, frame) && similar_size(shape)) return previous_ = shape;
+      FaceBox box = placement_.follow(*previous_);
+      FaceShape shape = landmarker_.fit(frame, box);
+      if (plausible_face(shape, frame) && similar_size(shape) && landmarker_.face_near(frame, box))
+        return previous_ = shape;
     }
-    previous_.reset();
     std::vector<FaceBox> faces = landmarker_.detect_faces(frame);
-    if (faces.empty()) return std::nullopt;
+    if (faces.empty()) return lost();
     FaceShape shape = landmarker_.fit(frame, faces.front());
-    if (!plausible_face(shape, frame)) return std::nullopt;
+    if (!plausible_face(shape, frame)) return lost();
     detected_interocular_ = interocular(shape);
     placement_ = BoxPlacement::measure(faces.front(), shape);
     return previous_ = shape;
   }
 
  private:
+  std::optional<FaceShape> lost() {
+    previous_.reset();
+    return std::nullopt;
+  }
+
   bool similar_size(const FaceShape& shape) const {
     double change = interocular(shape) / detected_interocular_;
     return change >= kMinInterocularChange && change <= kMaxInterocularChange;
@@ -173,15 +180,19 @@ LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& 
   FaceTracker tracker(landmarker);
   LipTrack track;
   GrayFrame frame;
+  int damaged_frames = 0;
   while (reader.next(frame)) {
+    damaged_frames += frame.damaged ? 1 : 0;
     std::optional<FaceShape> face = tracker.track(frame);
     track.frames.push_back(face ? measure_lips(frame.time, *face) : untracked_frame(frame.time));
     if (progress) progress({int(track.frames.size()), reader.expected_frames()});
   }
-  if (track.frames.empty())
-    throw Error("no video frame could be decoded from " + quoted(video) + " (corrupt or truncated); re-export or re-encode it");
+  if (track.frames.empty() || damaged_frames == int(track.frames.size()))
+    throw Error("video file is corrupt or truncated: no intact frame could be decoded from " + quoted(video) +
+                "; re-export or re-encode it");
   if (count_frames(track).measured == 0)
     throw Error("no face found in any of the " + std::to_string(track.frames.size()) + " frames of " + quoted(video) +
+                (damaged_frames > 0 ? " (" + std::to_string(damaged_frames) + " of them damaged)" : std::string()) +
                 "; capture needs a frontal, well-lit face at least 80 pixels wide");
   return bridge_short_gaps(std::move(track), options.max_bridged_frames);
 }
