@@ -31,8 +31,8 @@ using CaptureProgressCallback = std::function<void(const CaptureProgress&)>;
 // One LipFrame per decoded video frame at its presentation time (seconds from the start of the file, the
 // clock of extract_audio), in pixels of the frame (face_scale = interocular distance) as the GRID CSVs.
 // Frames where the face was not found, the fit failed its sanity checks, or the decoder had to conceal damaged
-// data are invalid; short runs of them
-// are bridged, longer ones stay invalid (count them with count_frames). Throws Error for a missing file,
+// data are invalid; short runs of them are bridged, longer ones stay invalid (count them with count_frames).
+// Throws Error for a missing file,
 // a file that is not a readable video, a video without a video stream or without a single intact frame,
 // a missing landmark model, and a video with no face in any frame.
 LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& options = {},
