@@ -58,6 +58,7 @@ install(TARGETS vocalip vocalip_lib)
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
+add_subdirectory(tools)
 
 # Bundled examples, made by the project itself: espeak-ng (English) and Open JTalk (Japanese) speak the
 # example texts at build time. No recorded speech is shipped.

@@ -318,6 +318,8 @@ TEST(GridCorpus, WordAlignmentGivesAPhoneTimeline) {
   EXPECT_DOUBLE_EQ(words[2].start, 0.2);
 }
 
+// Timelines from GRID's word alignment (the fallback without an aligner); the default model, trained from
+// aligned phones, is tested in default_model_test.cpp.
 std::vector<TrainingUtterance> grid_training(size_t every) {
   const auto grid = testing::shared_data() / "grid";
   std::vector<TrainingUtterance> out;
@@ -363,32 +365,6 @@ TEST(GridTraining, AFewDozenUtterancesGiveUnitsAndPlausibleTargets) {
   save_model(model, dir / "s1.vlm");
   EXPECT_EQ(load_model(dir / "s1.vlm"), model);
   EXPECT_EQ(serialize_model(train_model(grid_training(20))), testing::read_file(dir / "s1.vlm"));  // byte-identical
-}
-
-TEST(GridTraining, TheTrainingSplitCoversTheValidationSentencesInAFewMegabytes) {
-  VOCALIP_REQUIRE_SHARED_DATA("grid/s1/lips");
-  UnitModel model = train_model(grid_training(1));
-  const std::string bytes = serialize_model(model);
-  EXPECT_LE(bytes.size(), 4u << 20);
-  EXPECT_EQ(serialize_model(train_model(grid_training(1))), bytes);  // retraining is byte-identical
-  std::cout << "model file: " << bytes.size() << " bytes\n" << model_info(model);
-  // Every vowel of the held-out sentences finds units, and most keys find their own.
-  size_t spans = 0, exact = 0;
-  const auto grid = testing::shared_data() / "grid";
-  for (GridSplit split : {GridSplit::ValidationSentences, GridSplit::ValidationSpeakers}) {
-    for (const auto& id : grid_utterances(grid, split)) {
-      TrainingUtterance u = load_grid_utterance(grid, id);
-      for (const VocalicSpan& span : vocalic_spans(u.timeline)) {
-        UnitKey key{span.left, vowel_target(model, Language::English, span.phone, span.part), span.right};
-        UnitLookup found = find_units(model, key);
-        ASSERT_NE(found.instances, nullptr);
-        ++spans;
-        exact += found.backoff == 0;
-      }
-    }
-  }
-  std::cout << "validation vowel spans: " << spans << ", with their exact key: " << exact << "\n";
-  EXPECT_GT(exact, spans * 9 / 10);
 }
 
 }  // namespace

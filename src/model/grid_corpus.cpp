@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "audio/audio.h"
 #include "core/tsv.h"
 #include "text/english.h"
 
@@ -92,15 +93,59 @@ std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_v
   return words;
 }
 
-TrainingUtterance load_grid_utterance(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance) {
+std::vector<TimedWord> read_grid_alignment(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance) {
+  const std::filesystem::path path = grid_dir / utterance.speaker / "align" / (utterance.id + ".align");
+  return parse_grid_alignment(read_text(path, "GRID alignment"), path.string());
+}
+
+Transcript grid_transcript(std::string_view text) {
+  Transcript transcript;
+  transcript.language = Language::English;
+  for (const std::string& word : split_words(text)) {
+    std::vector<std::string> phones = pronounce(word);
+    if (phones.empty()) throw Error("GRID transcript '" + std::string(text) + "': word '" + word + "' does not read as one English word");
+    transcript.words.push_back({word, std::move(phones)});
+  }
+  if (transcript.words.empty()) throw Error("empty GRID transcript");
+  return transcript;
+}
+
+TrainingUtterance load_grid_utterance(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance, Aligner* aligner) {
   const std::filesystem::path speaker_dir = grid_dir / utterance.speaker;
-  const std::filesystem::path align_path = speaker_dir / "align" / (utterance.id + ".align");
   TrainingUtterance out;
   out.speaker = utterance.speaker;
   out.id = utterance.id;
   out.lips = read_lip_track(speaker_dir / "lips" / (utterance.id + ".csv"));
-  out.timeline = timeline_from_word_alignment(parse_grid_alignment(read_text(align_path, "GRID alignment"), align_path.string()));
+  if (!aligner) {
+    out.timeline = timeline_from_word_alignment(read_grid_alignment(grid_dir, utterance));
+    return out;
+  }
+  try {
+    out.timeline = aligner->align(load_audio(speaker_dir / "audio" / (utterance.id + ".flac")), grid_transcript(utterance.transcript));
+  } catch (const Error& e) {
+    throw Error("GRID " + utterance.speaker + "/" + utterance.id + ": " + e.what());
+  }
   return out;
+}
+
+std::vector<double> word_boundary_differences(const Timeline& aligned, const std::vector<TimedWord>& reference) {
+  std::vector<const PhoneSegment*> phones;
+  for (const PhoneSegment& s : aligned.segments)
+    if (s.phone != kPause) phones.push_back(&s);
+  std::vector<double> differences;
+  size_t next = 0;
+  for (const TimedWord& word : reference) {
+    if (word.phones.empty()) continue;
+    // Words are matched by their phones, not by name, so a word said twice in a row stays two words.
+    for (size_t k = 0; k < word.phones.size(); ++k)
+      if (next + k >= phones.size() || phones[next + k]->phone != word.phones[k])
+        throw Error("the aligned timeline does not hold the phones of the word '" + word.text + "' where the reference has them");
+    differences.push_back(phones[next]->start - word.start);
+    differences.push_back(phones[next + word.phones.size() - 1]->end - word.end);
+    next += word.phones.size();
+  }
+  if (next != phones.size()) throw Error("the aligned timeline has phones beyond the reference's words");
+  return differences;
 }
 
 }  // namespace vocalip

@@ -11,8 +11,10 @@
 #include <string_view>
 #include <vector>
 
+#include "align/aligner.h"
 #include "model/train.h"
 #include "model/word_timeline.h"
+#include "text/transcript.h"
 
 namespace vocalip {
 
@@ -35,8 +37,24 @@ std::vector<GridUtteranceId> grid_utterances(const std::filesystem::path& grid_d
 // the English front end (text/english.h). Throws Error with the line for malformed input.
 std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_view source_name);
 
-// Lips (gaps bridged) and a phone timeline from the word alignment (timeline_from_word_alignment: the
-// fallback until forced phone alignment of the GRID audio replaces it).
-TrainingUtterance load_grid_utterance(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance);
+// GRID's own word alignment of an utterance (<speaker>/align/<id>.align), parsed as above.
+std::vector<TimedWord> read_grid_alignment(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance);
+
+// A GRID transcript for the aligner: each word with the pronunciation parse_grid_alignment gives it (so "a" is
+// the letter, EY). Throws Error for a word that does not read as one English word.
+Transcript grid_transcript(std::string_view text);
+
+// Lips (gaps bridged) and a phone timeline. With an aligner, the timeline is forced-aligned from the
+// utterance's audio (<speaker>/audio/<id>.flac) and its transcript; Timeline::low_confidence is the aligner's
+// verdict (train_model drops such utterances and counts their units). Without one, it comes from GRID's word
+// alignment (timeline_from_word_alignment: the fallback for word timings without audio). Throws Error naming
+// the utterance.
+TrainingUtterance load_grid_utterance(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance,
+                                      Aligner* aligner = nullptr);
+
+// For each word of `reference` (pauses aside), in order: the aligned start minus the reference start, then the
+// aligned end minus the reference end, in seconds. The timeline's non-pause phones must be the reference words'
+// phones in order; throws Error otherwise.
+std::vector<double> word_boundary_differences(const Timeline& aligned, const std::vector<TimedWord>& reference);
 
 }  // namespace vocalip
