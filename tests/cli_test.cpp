@@ -126,3 +126,154 @@ TEST(Cli, UnknownLanguageIsRejected) {
 
 }  // namespace
 }  // namespace vocalip::testing
+
+namespace vocalip::testing {
+namespace {
+
+nlohmann::json animate_example_json(const std::string& extra = "") {
+  CommandResult result = run_cli("animate " + quoted(kExampleAudio) + " --text-file " + quoted(kExampleText) + " " + extra + " -o -");
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  return nlohmann::json::parse(result.out);
+}
+
+TEST(CliAnimate, TheMainJobGivesWeightsInRangeForEveryFrameWithTheEmbeddedModel) {
+  nlohmann::json animation = animate_example_json();
+  const double fps = animation.at("fps");
+  const double duration = animation.at("duration");
+  EXPECT_EQ(fps, 30);
+  EXPECT_EQ(animation.at("targets"), (nlohmann::json{"a", "i", "u", "e", "o"}));
+  size_t frames = animation.at("weights").at("a").size();
+  EXPECT_NEAR(double(frames), duration * fps, 1.5);
+  EXPECT_EQ(animation.at("lip").at("height").size(), frames);
+  double peak = 0;
+  for (const auto& [target, weights] : animation.at("weights").items()) {
+    ASSERT_EQ(weights.size(), frames) << target;
+    for (double w : weights) {
+      EXPECT_GE(w, 0);
+      EXPECT_LE(w, 1);
+      peak = std::max(peak, w);
+    }
+  }
+  EXPECT_GT(peak, 0.3) << "the mouth never opens";
+}
+
+// What the rig shows is the weights: at every p/b/m all five fall near zero in the frame nearest the
+// closure; on open vowels they add up to a visible opening.
+TEST(CliAnimate, TheMouthClosesAtEveryBilabialAndOpensOnVowels) {
+  nlohmann::json animation = animate_example_json();
+  const double fps = animation.at("fps");
+  const auto& weights = animation.at("weights");
+  const size_t frames = weights.at("a").size();
+  auto opening = [&](size_t frame) {
+    double sum = 0;
+    for (const auto& [target, track] : weights.items()) sum += track[frame].get<double>();
+    return sum;
+  };
+  int bilabials = 0;
+  double open_vowels = 0, vowels = 0;
+  for (const auto& phoneme : animation.at("phonemes")) {
+    double middle = (phoneme.at("start").get<double>() + phoneme.at("end").get<double>()) / 2;
+    size_t frame = std::min(frames - 1, size_t(std::lround(middle * fps)));
+    if (phoneme.at("group") == "bilabial") {
+      ++bilabials;
+      EXPECT_LT(opening(frame), 0.1) << "open at " << phoneme.at("phone") << " " << middle;
+    } else if (phoneme.at("group") == "a" || phoneme.at("group") == "e" || phoneme.at("group") == "o") {
+      vowels += 1;
+      open_vowels += opening(frame) > 0.2;
+    }
+  }
+  EXPECT_GE(bilabials, 5);  // My, name, move, my, five, big, smile ... in examples/hello.txt
+  EXPECT_GT(open_vowels / vowels, 0.8);
+}
+
+TEST(CliAnimate, IdenticalInputGivesIdenticalOutput) {
+  EXPECT_EQ(animate_example_json(), animate_example_json());
+}
+
+TEST(CliAnimate, LabelsStandInForAlignmentAndEveryFormatIsWritten) {
+  TempDir dir;
+  CommandResult aligned = run_cli("align " + quoted(kExampleAudio) + " --text-file " + quoted(kExampleText) + " -o " + quoted(dir / "hello.lab"));
+  ASSERT_EQ(aligned.exit_code, 0) << aligned.err;
+  for (const char* name : {"out.json", "out.csv", "out.vmd", "out.motion3.json", "out.TextGrid"}) {
+    CommandResult result = run_cli("animate --labels " + quoted(dir / "hello.lab") + " -o " + quoted(dir / name));
+    ASSERT_EQ(result.exit_code, 0) << name << ": " << result.err;
+    EXPECT_GT(std::filesystem::file_size(dir / name), 100u) << name;
+  }
+  CommandResult rhubarb = run_cli("animate --labels " + quoted(dir / "hello.lab") + " --format rhubarb-json -o -");
+  ASSERT_EQ(rhubarb.exit_code, 0) << rhubarb.err;
+  EXPECT_FALSE(nlohmann::json::parse(rhubarb.out).at("mouthCues").empty());
+}
+
+TEST(CliAnimate, FromTextAloneInJapanese) {
+  CommandResult result = run_cli("animate --text 'こんにちは、いい天気ですね' --fps 60 -o -");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  nlohmann::json animation = nlohmann::json::parse(result.out);
+  EXPECT_EQ(animation.at("fps"), 60);
+  EXPECT_GT(animation.at("weights").at("a").size(), 60u);
+}
+
+TEST(CliAnimate, BadInputIsOneClearLineAndWritesNothing) {
+  TempDir dir;
+  expect_one_line_error(run_cli("animate --text hello --fps 0 -o " + quoted(dir / "a.json")), "--fps");
+  expect_one_line_error(run_cli("animate --text hello --fps 1000 -o " + quoted(dir / "a.json")), "--fps");
+  write_file(dir / "broken.vocalip", "not a model");
+  expect_one_line_error(run_cli("animate --text hello --model " + quoted(dir / "broken.vocalip") + " -o " + quoted(dir / "a.json")),
+                        "broken.vocalip");
+  expect_one_line_error(run_cli("animate --text hello --vmd-morph a -o " + quoted(dir / "a.vmd")), "--vmd-morph");
+  write_file(dir / "novowel.lab", "0 0.1 sil\n0.1 0.2 M\n0.2 0.3 sil\n");
+  expect_one_line_error(run_cli("animate --labels " + quoted(dir / "novowel.lab") + " -o " + quoted(dir / "a.json")), "vowel");
+  write_file(dir / "unsorted.lab", "0.2 0.3 AA\n0 0.1 M\n");
+  expect_one_line_error(run_cli("animate --labels " + quoted(dir / "unsorted.lab") + " -o " + quoted(dir / "a.json")), "unsorted.lab");
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.vmd"));
+}
+
+// A model trained on a user's own video: capture two real GRID videos of one speaker, train, animate.
+TEST(CliCaptureTrain, AModelFromCapturedVideoLoadsAndDrivesSynthesis) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid/s1/video/bbaf3s.mpg");
+  TempDir dir;
+  const std::filesystem::path videos = shared_data() / "grid/s1/video";
+  const std::vector<std::pair<std::string, std::string>> takes = {
+      {"bbaf3s", "bin blue at f three soon"}, {"bbbf8p", "bin blue by f eight please"}, {"pbav3s", "place blue at v three soon"}};
+  std::string tracks;
+  for (const auto& [id, text] : takes) {
+    CommandResult capture = run_cli("capture " + quoted(videos / (id + ".mpg")) + " --text '" + text + "' --speaker s1 -q -o " +
+                                    quoted(dir / (id + ".json")));
+    ASSERT_EQ(capture.exit_code, 0) << capture.err;
+    tracks += " " + quoted(dir / (id + ".json"));
+  }
+  nlohmann::json track = nlohmann::json::parse(read_file(dir / "bbaf3s.json"));
+  EXPECT_EQ(track.at("format"), "vocalip-lip-track");
+  EXPECT_EQ(track.at("frames").at("time").size(), 75u);  // GRID videos: 75 frames at 25 fps
+  EXPECT_EQ(track.at("timeline").at("phonemes").at(1).at("phone"), "B");
+
+  CommandResult train = run_cli("train" + tracks + " -o " + quoted(dir / "mine.vocalip"));
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  CommandResult info = run_cli("model info " + quoted(dir / "mine.vocalip"));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("s1: 3 utterances"), std::string::npos) << info.out;
+
+  CommandResult animate = run_cli("animate --text 'bin blue at f two now' --model " + quoted(dir / "mine.vocalip") + " -o -");
+  ASSERT_EQ(animate.exit_code, 0) << animate.err;
+  EXPECT_GT(nlohmann::json::parse(animate.out).at("weights").at("a").size(), 10u);
+}
+
+TEST(CliCaptureTrain, CaptureWithoutATranscriptIsRefusedBeforeTracking) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid/s1/video/bbaf3s.mpg");
+  TempDir dir;
+  expect_one_line_error(run_cli("capture " + quoted(shared_data() / "grid/s1/video/bbaf3s.mpg") + " -o " + quoted(dir / "t.json")),
+                        "transcript");
+  expect_one_line_error(run_cli("capture " + quoted(shared_data() / "grid/s1/video/bbaf3s.mpg") + " --text hi -o " + quoted(dir / "t.csv")),
+                        ".json");
+}
+
+TEST(CliCaptureTrain, TrainRejectsAFolderThatIsNoCorpusAndAFileThatIsNoTrack) {
+  TempDir dir;
+  expect_one_line_error(run_cli("train " + quoted(dir.path()) + " -o " + quoted(dir / "m.vocalip")), "manifest.tsv");
+  write_file(dir / "x.json", "{}");
+  expect_one_line_error(run_cli("train " + quoted(dir / "x.json") + " -o " + quoted(dir / "m.vocalip")), "x.json");
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.vocalip"));
+}
+
+}  // namespace
+}  // namespace vocalip::testing

@@ -3,44 +3,21 @@
 #include <iostream>
 #include <memory>
 
-#include "align/aligner.h"
-#include "audio/audio.h"
 #include "cli/commands.h"
 #include "labels/labels.h"
-#include "timing/text_timing.h"
 
 namespace vocalip::cli {
 namespace {
 
-// Progress is worth showing only when a run takes noticeable time.
-constexpr double kProgressFromSeconds = 30;
-
 struct AlignOptions {
-  std::string audio;
-  std::string text;
-  std::string text_file;
-  std::string lang = "auto";
+  UtteranceInput input;
   std::string output;
-  bool quiet = false;
 };
 
 int run_align(const AlignOptions& options) {
   // Refuse a bad output name before any work is done.
   if (options.output != "-") label_format_for(options.output);
-  std::string utterance = read_utterance_text(options.text, options.text_file);
-  Transcript transcript = read_transcript(utterance, choose_language(options.lang, utterance));
-  Timeline timeline;
-  if (options.audio.empty()) {
-    timeline = timeline_from_text(utterance, transcript);
-  } else {
-    Audio audio = load_audio(options.audio);
-    Aligner aligner;
-    ProgressLine progress("aligning", !options.quiet && audio.duration() > kProgressFromSeconds);
-    timeline = aligner.align(audio, transcript, std::ref(progress));
-  }
-  if (timeline.low_confidence && !options.quiet)
-    std::cerr << "vocalip: warning: the audio matches the transcript poorly (confidence " << timeline.confidence
-              << "); check that the text is what is spoken\n";
+  Timeline timeline = read_utterance(options.input).timeline;
   if (options.output == "-")
     std::cout << format_labels(timeline, LabelFormat::Json);
   else
@@ -53,15 +30,9 @@ int run_align(const AlignOptions& options) {
 Run add_align_command(CLI::App& app) {
   auto options = std::make_shared<AlignOptions>();
   CLI::App* command = app.add_subcommand("align", "Align the phones of a transcript to a recording (or time them from text alone)");
-  command->add_option("audio", options->audio, "Audio file (WAV, FLAC, OGG; any rate). Omit to time phones from text alone");
-  auto* text = command->add_option("--text", options->text, "Transcript");
-  auto* text_file = command->add_option("--text-file", options->text_file, "Transcript file (UTF-8)");
-  text->excludes(text_file);
-  command->add_option("--lang", options->lang, "Language of the text: en, ja or auto (by script)")
-      ->check(CLI::IsMember({"en", "ja", "auto"}));
+  add_utterance_options(*command, options->input, false);
   command->add_option("-o,--output", options->output, "Output: .lab, .TextGrid or .json by extension; - for JSON on stdout")
       ->required();
-  command->add_flag("-q,--quiet", options->quiet, "No progress or warnings on stderr");
   return [command, options] { return command->parsed() ? run_align(*options) : -1; };
 }
 

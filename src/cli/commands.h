@@ -1,28 +1,51 @@
 #pragma once
-// The vocalip commands. Each registers its options on the CLI11 app and returns the function that runs it.
-// main.cpp turns every vocalip::Error into one line on stderr and a non-zero exit code.
+// The vocalip commands. Each registers its options on the CLI11 app and returns the function that runs it
+// (which returns -1 when its command was not the one given). main.cpp turns every vocalip::Error into one
+// line on stderr and a non-zero exit code.
 #include <CLI/CLI.hpp>
 
 #include <functional>
 #include <string>
 
+#include <optional>
+
+#include "audio/audio.h"
 #include "core/timeline.h"
-#include "text/transcript.h"
 
 namespace vocalip::cli {
 
 using Run = std::function<int()>;
 
 Run add_align_command(CLI::App& app);
+Run add_animate_command(CLI::App& app);
+Run add_capture_command(CLI::App& app);
+Run add_train_command(CLI::App& app);
 Run add_model_command(CLI::App& app);
 
-// Shared by the commands.
+// What an utterance is given as: audio with its text, text alone, or labels (with or without audio).
+struct UtteranceInput {
+  std::string audio;
+  std::string text;
+  std::string text_file;
+  std::string labels;
+  std::string lang = "auto";
+  bool quiet = false;
+};
 
-// The transcript from --text or --text-file (exactly one of them), read in the language --lang picks.
-std::string read_utterance_text(const std::string& text, const std::string& text_file);
-Transcript read_transcript(const std::string& text, Language language);
+// Registers AUDIO, --text, --text-file, --lang and -q on a command; with_labels adds --labels.
+void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_labels);
 
-// A progress line on stderr ("vocalip: aligning 42%") for long inputs, unless quiet.
+struct Utterance {
+  Timeline timeline;
+  double duration = 0;  // seconds: the audio's length, else the timeline's end
+};
+
+// The phone timeline of the utterance: read from --labels, aligned to the audio, or timed from the text alone.
+// Shows progress on stderr for long audio and warns when the audio matches the text poorly (unless quiet).
+// audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
+Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt);
+
+// "vocalip: aligning 42%" on one line of stderr, redrawn as it goes; a newline when done.
 class ProgressLine {
  public:
   ProgressLine(std::string what, bool enabled) : what_(std::move(what)), enabled_(enabled) {}

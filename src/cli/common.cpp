@@ -2,20 +2,28 @@
 #include <iostream>
 #include <sstream>
 
+#include "align/aligner.h"
+#include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
+#include "labels/labels.h"
 #include "text/english.h"
 #include "text/japanese.h"
+#include "timing/text_timing.h"
 
 namespace vocalip::cli {
+namespace {
 
-std::string read_utterance_text(const std::string& text, const std::string& text_file) {
-  if (text_file.empty()) {
-    if (text.empty()) throw Error("no transcript: give --text \"...\" or --text-file FILE");
-    return text;
+// Progress is worth showing only when a run takes noticeable time.
+constexpr double kProgressFromSeconds = 30;
+
+std::string utterance_text(const UtteranceInput& input) {
+  if (input.text_file.empty()) {
+    if (input.text.empty()) throw Error("no transcript: give --text \"...\" or --text-file FILE (or --labels FILE)");
+    return input.text;
   }
-  std::ifstream in(text_file, std::ios::binary);
-  if (!in) throw Error("cannot read text file '" + text_file + "'; check the path");
+  std::ifstream in(input.text_file, std::ios::binary);
+  if (!in) throw Error("cannot read text file '" + input.text_file + "'; check the path");
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
@@ -26,6 +34,12 @@ Transcript read_transcript(const std::string& text, Language language) {
   return EnglishFrontEnd().read(text);
 }
 
+}  // namespace
+
+ProgressLine::~ProgressLine() {
+  if (enabled_ && shown_ >= 0) std::cerr << "\n";
+}
+
 void ProgressLine::operator()(double done) {
   int percent = int(done * 100);
   if (!enabled_ || percent == shown_) return;
@@ -33,8 +47,44 @@ void ProgressLine::operator()(double done) {
   std::cerr << "\rvocalip: " << what_ << " " << percent << "%" << std::flush;
 }
 
-ProgressLine::~ProgressLine() {
-  if (enabled_ && shown_ >= 0) std::cerr << "\n";
+void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_labels) {
+  command.add_option("audio", input.audio, "Audio file (WAV, FLAC, OGG; any rate). Omit to time phones from text alone");
+  auto* text = command.add_option("--text", input.text, "Transcript");
+  auto* text_file = command.add_option("--text-file", input.text_file, "Transcript file (UTF-8)");
+  text->excludes(text_file);
+  if (with_labels) {
+    auto* labels = command.add_option("--labels", input.labels, "Phone labels (.lab, .TextGrid, .json) instead of alignment");
+    labels->excludes(text)->excludes(text_file);
+  }
+  command.add_option("--lang", input.lang, "Language of the text: en, ja or auto (by script)")
+      ->check(CLI::IsMember({"en", "ja", "auto"}));
+  command.add_flag("-q,--quiet", input.quiet, "No progress or warnings on stderr");
+}
+
+Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio) {
+  if (!audio && !input.audio.empty()) audio = load_audio(input.audio);
+  Utterance utterance;
+  if (!input.labels.empty()) {
+    utterance.timeline = read_labels(input.labels);
+    utterance.duration = std::max(utterance.timeline.segments.back().end, audio ? audio->duration() : 0.0);
+    return utterance;
+  }
+  std::string text = utterance_text(input);
+  Transcript transcript = read_transcript(text, choose_language(input.lang, text));
+  if (!audio) {
+    utterance.timeline = timeline_from_text(text, transcript);
+    utterance.duration = utterance.timeline.segments.back().end;
+    return utterance;
+  }
+  utterance.duration = audio->duration();
+  {
+    ProgressLine progress("aligning", !input.quiet && audio->duration() > kProgressFromSeconds);
+    utterance.timeline = Aligner().align(*audio, transcript, std::ref(progress));
+  }
+  if (utterance.timeline.low_confidence && !input.quiet)
+    std::cerr << "vocalip: warning: the audio matches the transcript poorly (confidence "
+              << utterance.timeline.confidence << "); check that the text is what is spoken\n";
+  return utterance;
 }
 
 }  // namespace vocalip::cli

@@ -11,7 +11,9 @@ int main(int argc, char** argv) {
   CLI::App app{"vocalip: lip-sync animation from voice and text"};
   app.set_version_flag("--version", "vocalip 0.1.0");
   app.require_subcommand(1);
-  std::vector<vocalip::cli::Run> commands = {vocalip::cli::add_align_command(app), vocalip::cli::add_model_command(app)};
+  using namespace vocalip::cli;
+  std::vector<Run> commands = {add_align_command(app), add_animate_command(app), add_capture_command(app),
+                               add_train_command(app), add_model_command(app)};
   try {
     app.parse(argc, argv);
     for (const auto& run : commands)

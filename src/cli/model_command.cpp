@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "model/default_model.h"
 #include "model/model_file.h"
 #include "model/model_info.h"
 
@@ -13,10 +14,10 @@ Run add_model_command(CLI::App& app) {
   CLI::App* model = app.add_subcommand("model", "Inspect unit models");
   model->require_subcommand(1);
   CLI::App* info = model->add_subcommand("info", "Print a model's speakers, unit counts per key, key coverage and target shapes");
-  info->add_option("model", *path, "Model file")->required();
+  info->add_option("model", *path, "Model file (default: the built-in model)");
   return [info, path] {
     if (!info->parsed()) return -1;
-    std::cout << model_info(load_model(*path));
+    std::cout << model_info(path->empty() ? default_model() : load_model(*path));
     return 0;
   };
 }

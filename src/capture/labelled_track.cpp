@@ -1,0 +1,106 @@
+#include "capture/labelled_track.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "labels/labels.h"
+
+namespace vocalip {
+namespace {
+
+using Json = nlohmann::json;
+constexpr int kVersion = 1;
+constexpr const char* kFormatName = "vocalip-lip-track";
+
+// Lip values to a thousandth of their unit (sub-pixel landmarks carry about that much), times to the microsecond.
+double rounded(double value, double step) { return std::round(value / step) * step; }
+
+Json measured(double value, bool valid) { return valid ? Json(rounded(value, 1e-3)) : Json(nullptr); }
+
+}  // namespace
+
+std::string format_labelled_track(const LabelledLipTrack& track) {
+  Json time = Json::array(), width = Json::array(), inner = Json::array(), outer = Json::array(),
+       scale = Json::array(), valid = Json::array(), bridged = Json::array();
+  for (const LipFrame& frame : track.lips.frames) {
+    time.push_back(rounded(frame.time, 1e-6));
+    width.push_back(measured(frame.width, frame.valid));
+    inner.push_back(measured(frame.inner_height, frame.valid));
+    outer.push_back(measured(frame.outer_height, frame.valid));
+    scale.push_back(measured(frame.face_scale, frame.valid));
+    valid.push_back(frame.valid ? 1 : 0);
+    bridged.push_back(frame.bridged ? 1 : 0);
+  }
+  Json document = {{"version", kVersion},
+                   {"format", kFormatName},
+                   {"speaker", track.speaker},
+                   {"utterance", track.utterance},
+                   {"source", track.source},
+                   {"frames", {{"time", time}, {"width", width}, {"inner_height", inner}, {"outer_height", outer},
+                               {"face_scale", scale}, {"valid", valid}, {"bridged", bridged}}},
+                   {"timeline", Json::parse(format_labels(track.timeline, LabelFormat::Json))}};
+  return document.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+LabelledLipTrack parse_labelled_track(std::string_view text, std::string_view source_name) {
+  const std::string where(source_name);
+  auto fail = [&](const std::string& what) -> Error { return Error(where + ": " + what); };
+  Json document = Json::parse(text, nullptr, false);
+  if (document.is_discarded() || !document.is_object() || document.value("format", "") != kFormatName)
+    throw fail("not a vocalip lip track (make one with vocalip capture)");
+  if (document.value("version", 0) != kVersion)
+    throw fail("lip track version " + document.value("version", Json(0)).dump() + " is not supported (this vocalip reads version " +
+               std::to_string(kVersion) + ")");
+  LabelledLipTrack track;
+  try {
+    track.speaker = document.at("speaker").get<std::string>();
+    track.utterance = document.value("utterance", "");
+    track.source = document.value("source", "");
+    const Json& frames = document.at("frames");
+    const Json& time = frames.at("time");
+    const std::vector<const Json*> columns = {&frames.at("width"), &frames.at("inner_height"), &frames.at("outer_height"),
+                                              &frames.at("face_scale"), &frames.at("valid"), &frames.at("bridged")};
+    for (const Json* column : columns)
+      if (!column->is_array() || column->size() != time.size()) throw fail("the frame columns differ in length");
+    for (size_t k = 0; k < time.size(); ++k) {
+      LipFrame frame;
+      frame.time = time[k].get<double>();
+      frame.valid = (*columns[4])[k].get<int>() != 0;
+      frame.bridged = (*columns[5])[k].get<int>() != 0;
+      if (frame.valid) {
+        frame.width = (*columns[0])[k].get<double>();
+        frame.inner_height = (*columns[1])[k].get<double>();
+        frame.outer_height = (*columns[2])[k].get<double>();
+        frame.face_scale = (*columns[3])[k].get<double>();
+      }
+      if (k > 0 && !(frame.time > track.lips.frames.back().time)) throw fail("frame times must increase (frame " + std::to_string(k) + ")");
+      track.lips.frames.push_back(frame);
+    }
+    track.timeline = parse_labels(document.at("timeline").dump(), LabelFormat::Json);
+  } catch (const Json::exception& e) {
+    throw fail(std::string("malformed lip track: ") + e.what());
+  } catch (const Error& e) {
+    if (std::string_view(e.what()).starts_with(where)) throw;
+    throw fail(e.what());
+  }
+  if (track.speaker.empty()) throw fail("the lip track names no speaker");
+  return track;
+}
+
+LabelledLipTrack read_labelled_track(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read lip track '" + path.string() + "'; check the path");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_labelled_track(buffer.str(), path.string());
+}
+
+void write_labelled_track(const LabelledLipTrack& track, const std::filesystem::path& path) {
+  write_file_atomically(path, format_labelled_track(track));
+}
+
+}  // namespace vocalip

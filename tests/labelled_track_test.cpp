@@ -1,0 +1,75 @@
+#include "capture/labelled_track.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "test_support.h"
+
+namespace vocalip {
+namespace {
+
+LabelledLipTrack sample_track() {
+  LabelledLipTrack track;
+  track.speaker = "anna";
+  track.utterance = "take01";
+  track.source = "take01.mp4";
+  for (int k = 0; k < 5; ++k) {
+    LipFrame frame;
+    frame.time = k * 0.04;
+    frame.valid = k != 2;
+    frame.width = 40 + k;
+    frame.inner_height = 2.5 + k;
+    frame.outer_height = 11;
+    frame.face_scale = 46.125;
+    track.lips.frames.push_back(frame);
+  }
+  track.timeline = {Language::English, {{0, 0.05, "sil", ""}, {0.05, 0.1, "B", "bin"}, {0.1, 0.2, "IH", "bin"}}};
+  return track;
+}
+
+TEST(LabelledTrack, RoundTripKeepsLipsValidityAndTimeline) {
+  LabelledLipTrack original = sample_track();
+  LabelledLipTrack read = parse_labelled_track(format_labelled_track(original), "t.json");
+  EXPECT_EQ(read.speaker, "anna");
+  EXPECT_EQ(read.utterance, "take01");
+  ASSERT_EQ(read.lips.frames.size(), 5u);
+  EXPECT_FALSE(read.lips.frames[2].valid);
+  EXPECT_DOUBLE_EQ(read.lips.frames[4].inner_height, 6.5);
+  EXPECT_DOUBLE_EQ(read.lips.frames[3].face_scale, 46.125);
+  EXPECT_EQ(read.timeline.segments, original.timeline.segments);
+}
+
+TEST(LabelledTrack, InvalidFramesAreWrittenAsNullNotAsNumbers) {
+  LabelledLipTrack track = sample_track();
+  track.lips.frames[2].width = NAN;
+  std::string text = format_labelled_track(track);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_NE(text.find("null"), std::string::npos);
+}
+
+TEST(LabelledTrack, RejectsWhatIsNotATrackWithTheSourceName) {
+  for (const char* text : {"", "{}", "[1,2]", R"({"format":"vocalip-lip-track","version":7})",
+                           R"({"format":"vocalip-lip-track","version":1,"speaker":"a","frames":{"time":[0,1]}})"}) {
+    try {
+      parse_labelled_track(text, "take.json");
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("take.json: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(LabelledTrack, RejectsColumnsOfDifferentLengthAndTimesThatGoBack) {
+  std::string text = format_labelled_track(sample_track());
+  std::string shorter = text;
+  shorter.replace(shorter.find("\"bridged\": ["), 12, "\"bridged\": [0,");
+  EXPECT_THROW(parse_labelled_track(shorter, "t.json"), Error);
+  LabelledLipTrack backwards = sample_track();
+  backwards.lips.frames[3].time = 0.01;
+  EXPECT_THROW(parse_labelled_track(format_labelled_track(backwards), "t.json"), Error);
+}
+
+}  // namespace
+}  // namespace vocalip
