@@ -16,8 +16,7 @@
 // against Open JTalk's labels, which are exact. The labels are first laid onto the transcript's phones
 // (timeline_from_open_jtalk_labels: Open JTalk's "o o" is our "o:"), then matched as above. A reference
 // boundary the labels do not have (around a phone only the transcript has, whose time is a guess) is not
-// scored. Open JTalk's own durations break down on the longest text (fleurs_ja_1837: its last 18 phones
-// last 0.5 s each, stop closures included); that sentence alone gives the errors above 0.2 s. The real
+// scored. A text whose synthesis broke down (see kLongestOpenJTalkPhone) is left out, with a note. The real
 // sample julius-segkit-sample-ja has no reference timing: its aligned phones are printed.
 //
 // Confidence: Timeline::confidence and low_confidence for every utterance with its own transcript and with
@@ -362,23 +361,27 @@ std::vector<Utterance> print_english_accuracy(Aligner& aligner, const EnglishFro
 
 // ---- Japanese: speech synthesised by Open JTalk -------------------------------------------------------
 
+struct JapaneseText {
+  std::string name, text;
+};
+
 // The transcripts of ja-speech (not their .reading.txt romanisations), in a fixed order.
-std::vector<std::string> ja_speech_texts(const fs::path& dir) {
+std::vector<JapaneseText> ja_speech_texts(const fs::path& dir) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::recursive_directory_iterator(dir))
     if (entry.path().extension() == ".txt" && entry.path().stem().extension() != ".reading") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  std::vector<std::string> texts;
-  for (const auto& file : files) texts.push_back(read_text(file));
+  std::vector<JapaneseText> texts;
+  for (const auto& file : files) texts.push_back({file.stem().string(), read_text(file)});
   return texts;
 }
 
-// One sentence a line; # starts a comment line.
-std::vector<std::string> sentence_lines(const fs::path& file) {
-  std::vector<std::string> sentences;
+// One sentence a line (# starts a comment line), named by its number.
+std::vector<JapaneseText> sentence_lines(const fs::path& file) {
+  std::vector<JapaneseText> sentences;
   std::istringstream lines(read_text(file));
   for (std::string line; std::getline(lines, line);)
-    if (!line.empty() && line[0] != '#') sentences.push_back(line);
+    if (!line.empty() && line[0] != '#') sentences.push_back({"own" + std::to_string(sentences.size() + 1), line});
   return sentences;
 }
 
@@ -408,18 +411,41 @@ struct ScratchFolder {
   }
 };
 
-BoundaryErrors open_jtalk_errors(Aligner& aligner, const JapaneseFrontEnd& japanese, const std::vector<std::string>& texts,
-                                 const std::string& name, bool verbose) {
-  const ScratchFolder scratch;
+// Open JTalk's duration model breaks down on a breath group far longer than its training sentences
+// (fleurs_ja_1837: over 50 morae without a pause, whose last 17 phones last 0.5 s each, closures of stops
+// included): such speech is no test of alignment. No phone of ordinary speech lasts this long (a long
+// vowel is two phones in Open JTalk's labels).
+constexpr double kLongestOpenJTalkPhone = 0.3;
+
+size_t overlong_phones(const Timeline& labels) {
+  return size_t(std::count_if(labels.segments.begin(), labels.segments.end(), [](const PhoneSegment& segment) {
+    return segment.phone != kPause && segment.end - segment.start > kLongestOpenJTalkPhone;
+  }));
+}
+
+struct OpenJTalkScores {
   BoundaryErrors errors;
-  for (size_t i = 0; i < texts.size(); ++i) {
-    const SynthesisedSpeech speech = open_jtalk_speak(texts[i], scratch.path / "speech.wav");
-    const Transcript transcript = japanese.read(texts[i]);
+  int utterances = 0;
+  std::vector<std::string> left_out;  // one line for each text whose synthesis broke down
+};
+
+OpenJTalkScores open_jtalk_scores(Aligner& aligner, const JapaneseFrontEnd& japanese, const std::vector<JapaneseText>& texts,
+                                  bool verbose) {
+  const ScratchFolder scratch;
+  OpenJTalkScores scores;
+  for (const JapaneseText& text : texts) {
+    const SynthesisedSpeech speech = open_jtalk_speak(text.text, scratch.path / "speech.wav");
+    if (const size_t overlong = overlong_phones(speech.labels); overlong > 0) {
+      scores.left_out.push_back(text.name + ": left out, Open JTalk made " + std::to_string(overlong) +
+                                " phones longer than " + std::to_string(int(kLongestOpenJTalkPhone * 1000)) + " ms");
+      continue;
+    }
+    const Transcript transcript = japanese.read(text.text);
     const Timeline timeline = aligner.align(load_audio(speech.wav), transcript);
-    errors.add(score_boundaries(open_jtalk_reference(speech.labels, transcript), timeline,
-                                name + std::to_string(i + 1), verbose));
+    scores.errors.add(score_boundaries(open_jtalk_reference(speech.labels, transcript), timeline, text.name, verbose));
+    ++scores.utterances;
   }
-  return errors;
+  return scores;
 }
 
 // Real speech without reference timing: that it aligns, and to what.
@@ -438,12 +464,14 @@ void print_japanese(Aligner& aligner, const Options& options) {
     return;
   }
   const JapaneseFrontEnd japanese;
-  const auto real_texts = ja_speech_texts(options.shared_data / "ja-speech");
-  print_accuracy_row("Open JTalk: ja-speech texts", int(real_texts.size()),
-                     open_jtalk_errors(aligner, japanese, real_texts, "ja-speech", options.verbose));
-  const auto own = sentence_lines(options.tables / "ja_sentences.txt");
-  print_accuracy_row("Open JTalk: own sentences (tuning)", int(own.size()),
-                     open_jtalk_errors(aligner, japanese, own, "own", options.verbose));
+  const OpenJTalkScores real =
+      open_jtalk_scores(aligner, japanese, ja_speech_texts(options.shared_data / "ja-speech"), options.verbose);
+  print_accuracy_row("Open JTalk: ja-speech texts", real.utterances, real.errors);
+  const OpenJTalkScores own =
+      open_jtalk_scores(aligner, japanese, sentence_lines(options.tables / "ja_sentences.txt"), options.verbose);
+  print_accuracy_row("Open JTalk: own sentences (tuning)", own.utterances, own.errors);
+  for (const OpenJTalkScores* scores : {&real, &own})
+    for (const std::string& line : scores->left_out) std::printf("\n%s", line.c_str());
   print_real_japanese_sample(aligner, japanese, options.shared_data / "julius-segkit-sample-ja");
 }
 

@@ -114,14 +114,14 @@ TEST(JapaneseAlignment, RealSampleReadByTheFrontEndAlignsPlausibly) {
   EXPECT_EQ(spoken_phones(timeline), (Phones{"ky", "o:", "w", "a", "i", "i", "t", "e", "N", "k", "i", "d", "a"}));
   expect_contiguous(timeline, audio.duration());
   EXPECT_FALSE(timeline.low_confidence) << timeline.confidence;
-  // The recording starts and ends in silence; the pauses found are quiet and the speech between is not
-  // (its noise floor is a tenth of the speech's RMS; a pause that took in speech would be far louder).
+  // The recording starts and ends in silence. Every pause found is quiet: its noise floor is a tenth of the
+  // speech's RMS, the short pause before t (てんき) a quarter; a pause put inside a vowel is as loud as speech.
   ASSERT_EQ(timeline.segments.front().phone, kPause);
   ASSERT_EQ(timeline.segments.back().phone, kPause);
-  const double speech_start = timeline.segments.front().end, speech_end = timeline.segments.back().start;
-  const double speech_rms = rms(audio, speech_start, speech_end);
-  EXPECT_LT(rms(audio, 0, speech_start), 0.25 * speech_rms);
-  EXPECT_LT(rms(audio, speech_end, audio.duration()), 0.25 * speech_rms);
+  const double speech_rms = rms(audio, timeline.segments.front().end, timeline.segments.back().start);
+  for (const auto& segment : timeline.segments)
+    if (segment.phone == kPause)
+      EXPECT_LT(rms(audio, segment.start, segment.end), 0.4 * speech_rms) << "pause at " << segment.start << " s";
   // Spoken at an ordinary rate: no phone swallows a stretch longer than a long vowel lasts.
   for (const auto& segment : timeline.segments)
     if (segment.phone != kPause) EXPECT_LE(segment.end - segment.start, 0.40) << segment.phone;
