@@ -1,11 +1,15 @@
 #!/bin/sh
-# Builds and runs the synthesis benchmarks: the accuracy table on the GRID validation split (trains the model on
-# the training split first; about a second), then the speed of synthesis alone for 10 s, 60 s and 600 s.
+# Builds and runs the synthesis benchmarks: the accuracy table on the GRID validation split, then the speed of
+# synthesis alone for 10 s, 60 s and 600 s. The accuracy run forced-aligns every utterance from its audio
+# (training split and validation split, a fresh aligner each, as users' timelines are made) and trains the
+# model on the aligned training split (the default model's recipe): about 1.5 minutes of CPU on one core.
 #
-#   bench/run_synthesis_accuracy.sh [--grid DIR] [--development]
+#   bench/run_synthesis_accuracy.sh [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR]
 #
 # --development evaluates on a part of the training split instead (for choosing parameters) and skips the
-# speed run. BUILD_DIR (default build-bench) is the CMake build folder used. Speed is CPU time of one thread.
+# speed run. --no-word-timings drops the comparison rows on GRID's own word timings. --timeline-cache DIR
+# keeps the aligned timelines for repeated runs (delete it when the aligner changes).
+# BUILD_DIR (default build-bench) is the CMake build folder used. Speed is CPU time of one thread.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$here/build-bench}

@@ -1,15 +1,24 @@
-// Accuracy of speech-animation synthesis on real lips (issue 4): trains the unit model on the GRID training
-// split, synthesises every validation utterance from its timeline, and compares with the measured lips,
-// normalised the same way as the model's units. Prints one table; every row comes from this one run.
+// Accuracy of speech-animation synthesis on real lips (issue 4), on what users get: every timeline comes from
+// the forced aligner on the utterance's audio (a fresh Aligner per utterance, as model/grid_training.cpp
+// does), and the model is trained on the aligned GRID training split (train_model over align_grid_corpus,
+// which is how data/model/default.vocalip is made; the run says whether its model is byte-identical to the
+// embedded default). Every validation utterance is synthesised from its aligned timeline and compared with
+// the measured lips, normalised the same way as the model's units. Prints one table; every row comes from
+// this one run.
 //
-//   synthesis_accuracy [--grid DIR] [--development]
+//   synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR]
 //
 // --development is for choosing parameters without looking at the validation split: it trains on the
 // training split minus every 10th utterance (positions 4, 14, ...) and evaluates on those only.
+// The sets marked "(GRID word timings)" evaluate the same model on timelines built from GRID's own word
+// alignment (timeline_from_word_alignment), for comparison with the earlier benchmark; --no-word-timings
+// leaves them out. --timeline-cache DIR keeps the aligned timelines as JSON labels in DIR and reuses them
+// (for repeated development runs; delete DIR when the aligner changes).
 //
 // Sets: held-out s1 sentences (normalised with the model's s1 neutral and range), and the held-out speakers
 // s26 and s31, each normalised with its own neutral and range (computed by the model's training code from
-// that speaker's lips alone: a rig or a user calibrates to their own face; no unit of theirs is used).
+// that speaker's lips and aligned timelines alone: a rig or a user calibrates to their own face; no unit of
+// theirs is used). Utterances the aligner flags as low-confidence stay in (users get them too).
 // Metrics over every validly tracked frame inside the timeline: pooled Pearson correlation and RMSE of
 // height and of width, for the estimated trajectory (eq. 1) and for the one the weights show (sum K_n w_n,
 // eq. 2); closure rate: the share of p/b/m segments whose height, within one video frame of the segment,
@@ -27,8 +36,12 @@
 #include <string>
 #include <vector>
 
+#include "align/aligner.h"
 #include "core/error.h"
+#include "labels/labels.h"
+#include "model/default_model.h"
 #include "model/grid_corpus.h"
+#include "model/model_file.h"
 #include "model/train.h"
 #include "model/vocalic_units.h"
 #include "phones/phone_set.h"
@@ -39,7 +52,7 @@ namespace {
 using namespace vocalip;
 
 constexpr double kEvaluationFps = 100;      // the weights are continuous; 100 fps resolves them
-constexpr double kClosureToleranceSeconds = 0.04;  // one GRID video frame: timelines come from word timings
+constexpr double kClosureToleranceSeconds = 0.04;  // one GRID video frame (the lips are measured at 25 fps)
 constexpr double kRelaxedPauseMargin = 0.1;  // as training: pause frames this far from speech are relaxed
 constexpr double kClosedQuantile = 0.9;
 
@@ -145,6 +158,7 @@ double measured_closure_rate(const std::vector<Utterance>& set, double closed_le
 double closed_level_of(const std::vector<TrainingUtterance>& training, const SpeakerModel& speaker) {
   std::vector<double> heights;
   for (const TrainingUtterance& u : training) {
+    if (u.timeline.low_confidence) continue;  // train_model does not use these either
     const Measured m = normalise(u.lips, speaker);
     const auto& segs = u.timeline.segments;
     for (size_t k = 0; k < m.times.size(); ++k) {
@@ -230,54 +244,117 @@ std::string fixed(double v, int digits) {
   return buffer;
 }
 
+// The utterance with its timeline forced-aligned from its audio by a fresh Aligner (as align_grid_corpus does),
+// or read from the cache folder if it holds it (and written there if not).
+TrainingUtterance load_aligned(const std::filesystem::path& grid, const GridUtteranceId& id, const std::filesystem::path& cache) {
+  const std::filesystem::path cached = cache.empty() ? cache : cache / (id.speaker + "_" + id.id + ".json");
+  if (!cache.empty() && std::filesystem::exists(cached)) {
+    TrainingUtterance u = load_grid_utterance(grid, id);  // lips (and word timings, replaced here)
+    u.timeline = read_labels(cached);
+    return u;
+  }
+  Aligner aligner;
+  TrainingUtterance u = load_grid_utterance(grid, id, &aligner);
+  if (!cache.empty()) write_labels(u.timeline, cached);
+  return u;
+}
+
+std::vector<TrainingUtterance> load_all(const std::filesystem::path& grid, const std::vector<GridUtteranceId>& ids,
+                                        const std::filesystem::path& cache, const char* what) {
+  std::vector<TrainingUtterance> out;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    out.push_back(load_aligned(grid, ids[i], cache));
+    if ((i + 1) % 100 == 0 || i + 1 == ids.size()) std::fprintf(stderr, "\raligning %s: %zu/%zu", what, i + 1, ids.size());
+  }
+  std::fprintf(stderr, "\n");
+  return out;
+}
+
+size_t flagged(const std::vector<TrainingUtterance>& utterances) {
+  return static_cast<size_t>(std::count_if(utterances.begin(), utterances.end(), [](const auto& u) { return u.timeline.low_confidence; }));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid";
-  bool development = false;
+  std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache;
+  bool development = false, word_timings = true;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc) grid = argv[++i];
     else if (arg == "--development") development = true;
+    else if (arg == "--no-word-timings") word_timings = false;
+    else if (arg == "--timeline-cache" && i + 1 < argc) cache = argv[++i];
     else {
-      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development]\n";
+      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR]\n";
       return 2;
     }
   }
   try {
     const auto clock_start = std::chrono::steady_clock::now();
-    std::vector<TrainingUtterance> training, development_set;
+    if (!cache.empty()) std::filesystem::create_directories(cache);
+    // The training split, aligned; in development mode every 10th of it (positions 4, 14, ...) is set apart.
     const auto training_ids = grid_utterances(grid, GridSplit::Training);
-    for (size_t i = 0; i < training_ids.size(); ++i)
-      (development && i % 10 == 4 ? development_set : training).push_back(load_grid_utterance(grid, training_ids[i]));
+    std::vector<TrainingUtterance> all_training = load_all(grid, training_ids, cache, "training split");
+    std::vector<TrainingUtterance> training, development_set;
+    std::vector<GridUtteranceId> development_ids;
+    for (size_t i = 0; i < all_training.size(); ++i) {
+      const bool held = development && i % 10 == 4;
+      (held ? development_set : training).push_back(std::move(all_training[i]));
+      if (held) development_ids.push_back(training_ids[i]);
+    }
     const UnitModel model = train_model(training);
+    std::string model_note;
+    if (!development) {
+      // train_grid_model is train_model over the aligned training split: this model, if the aligner and the
+      // trainer are those the embedded default was made with.
+      bool same = false;
+      try {
+        same = serialize_model(model) == serialize_model(default_model());
+      } catch (const Error&) {
+      }
+      model_note = same ? "byte-identical to the embedded default model" : "differs from the embedded default model (retrain it?)";
+    } else {
+      model_note = "development model";
+    }
     const SpeakerModel& s1 = model.speakers.at(0);
     const double closed_level = closed_level_of(training, s1);
 
+    // Each set twice where word timings are wanted: the aligned timelines (what users get) and GRID's own
+    // word alignment. The measured lips and their normalisation are the same in both.
     std::map<std::string, std::vector<Utterance>> sets;
-    const std::string s1_set = development ? "s1 development" : "s1 held-out";
+    std::vector<std::string> set_order;
+    auto add_set = [&](const std::string& name, std::vector<TrainingUtterance> aligned, const std::vector<GridUtteranceId>& ids,
+                       const SpeakerModel& normalisation) {
+      std::vector<Utterance>& out = sets[name];
+      set_order.push_back(name);
+      std::vector<Utterance>* words = nullptr;
+      if (word_timings) {
+        words = &sets[name + " (GRID word timings)"];
+        set_order.push_back(name + " (GRID word timings)");
+      }
+      for (size_t i = 0; i < aligned.size(); ++i) {
+        Measured m = normalise(aligned[i].lips, normalisation);
+        if (words) words->push_back({name + " (GRID word timings)", load_grid_utterance(grid, ids[i]), m});
+        out.push_back({name, std::move(aligned[i]), std::move(m)});
+      }
+    };
+    size_t validation_flagged = 0;
     if (development) {
-      for (TrainingUtterance& data : development_set) {
-        Measured m = normalise(data.lips, s1);
-        sets[s1_set].push_back({s1_set, std::move(data), std::move(m)});
-      }
+      add_set("s1 development", std::move(development_set), development_ids, s1);
     } else {
-      for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSentences)) {
-        TrainingUtterance data = load_grid_utterance(grid, id);
-        Measured m = normalise(data.lips, s1);
-        sets[s1_set].push_back({s1_set, std::move(data), std::move(m)});
-      }
-    }
-    std::map<std::string, std::vector<TrainingUtterance>> by_speaker;
-    if (!development)
-      for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSpeakers))
-        by_speaker[id.speaker].push_back(load_grid_utterance(grid, id));
-    for (auto& [speaker, utterances] : by_speaker) {
-      // The speaker's own neutral and range, by the same code that normalises training speakers.
-      const SpeakerModel own = train_model(utterances).speakers.at(0);
-      for (TrainingUtterance& data : utterances) {
-        Measured m = normalise(data.lips, own);
-        sets[speaker].push_back({speaker, std::move(data), std::move(m)});
+      const auto sentence_ids = grid_utterances(grid, GridSplit::ValidationSentences);
+      std::vector<TrainingUtterance> sentences = load_all(grid, sentence_ids, cache, "held-out s1 sentences");
+      validation_flagged += flagged(sentences);
+      add_set("s1 held-out", std::move(sentences), sentence_ids, s1);
+      std::map<std::string, std::vector<GridUtteranceId>> speaker_ids;
+      for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSpeakers)) speaker_ids[id.speaker].push_back(id);
+      for (auto& [speaker, ids] : speaker_ids) {
+        std::vector<TrainingUtterance> utterances = load_all(grid, ids, cache, speaker.c_str());
+        validation_flagged += flagged(utterances);
+        // The speaker's own neutral and range, by the same code that normalises training speakers.
+        const SpeakerModel own = train_model(utterances).speakers.at(0);
+        add_set(speaker, std::move(utterances), ids, own);
       }
     }
 
@@ -296,13 +373,15 @@ int main(int argc, char** argv) {
         {"ablation: no closure enforcement", [&](const Timeline& t) { return from_synthesis(t, model, no_enforcement); }},
     };
 
-    std::printf("Synthesis accuracy on the GRID %s (model: %zu training utterances of s1, %zu units; closed level %.3f)\n",
-                development ? "development split of the training data" : "validation split", training.size(),
-                model.units.size(), closed_level);
+    std::printf("Synthesis accuracy on the GRID %s, forced-aligned timelines (model: %zu aligned training utterances of s1, "
+                "%zu flagged low-confidence and unused, %zu units, %s; closed level %.3f)\n",
+                development ? "development split of the training data" : "validation split", training.size(), flagged(training),
+                model.units.size(), model_note.c_str(), closed_level);
     std::printf("traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve\n\n");
     std::printf("| set | method | r height traj | r height shown | r width traj | r width shown | RMSE height traj | RMSE height shown | RMSE width traj | RMSE width shown | closure traj | closure shown |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (const auto& [set_name, set] : sets) {
+    for (const std::string& set_name : set_order) {
+      const std::vector<Utterance>& set = sets.at(set_name);
       for (const Method& method : methods) {
         Scores s;
         for (const Utterance& u : set) score(u, method.run(u.data.timeline), closed_level, s);
@@ -318,8 +397,9 @@ int main(int argc, char** argv) {
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
     std::printf("\n");
-    for (const auto& [name, set] : sets) std::printf("%s: %zu utterances; ", name.c_str(), set.size());
-    std::printf("whole run %.1f s\n", seconds);
+    for (const std::string& name : set_order)
+      if (name.find("(GRID") == std::string::npos) std::printf("%s: %zu utterances; ", name.c_str(), sets.at(name).size());
+    std::printf("%zu validation utterances flagged low-confidence by the aligner (kept); whole run %.1f s\n", validation_flagged, seconds);
   } catch (const Error& e) {
     std::cerr << "synthesis_accuracy: " << e.what() << "\n";
     return 1;
