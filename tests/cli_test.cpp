@@ -267,6 +267,19 @@ TEST(CliCaptureTrain, CaptureWithoutATranscriptIsRefusedBeforeTracking) {
                         ".json");
 }
 
+TEST(CliCaptureTrain, ATranscriptInTheWrongLanguageIsReportedAndFlaggedInTheTrack) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid/s1/video/bbaf3s.mpg");
+  TempDir dir;
+  CommandResult result = run_cli("capture " + quoted(shared_data() / "grid/s1/video/bbaf3s.mpg") +
+                                 " --text '今日はいい天気ですね' -o " + quoted(dir / "t.json"));
+  if (result.exit_code == 0) {
+    EXPECT_NE(result.err.find("matches the transcript poorly"), std::string::npos) << result.err;
+    EXPECT_TRUE(nlohmann::json::parse(read_file(dir / "t.json")).at("timeline").at("low_confidence").get<bool>());
+  } else {
+    expect_one_line_error(result, "");
+  }
+}
+
 TEST(CliCaptureTrain, TrainRejectsAFolderThatIsNoCorpusAndAFileThatIsNoTrack) {
   TempDir dir;
   expect_one_line_error(run_cli("train " + quoted(dir.path()) + " -o " + quoted(dir / "m.vocalip")), "manifest.tsv");

@@ -45,10 +45,11 @@ struct Utterance {
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt);
 
-// "vocalip: aligning 42%" on one line of stderr, redrawn as it goes; a newline when done.
+// "vocalip: aligning 42%" on one line of stderr, redrawn as it goes; a newline when done. Only on a terminal:
+// redrawn lines in a log file are noise.
 class ProgressLine {
  public:
-  ProgressLine(std::string what, bool enabled) : what_(std::move(what)), enabled_(enabled) {}
+  ProgressLine(std::string what, bool enabled);
   ~ProgressLine();
   void operator()(double done);
 

@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -35,6 +37,9 @@ Transcript read_transcript(const std::string& text, Language language) {
 }
 
 }  // namespace
+
+ProgressLine::ProgressLine(std::string what, bool enabled)
+    : what_(std::move(what)), enabled_(enabled && isatty(STDERR_FILENO)) {}
 
 ProgressLine::~ProgressLine() {
   if (enabled_ && shown_ >= 0) std::cerr << "\n";
