@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -212,6 +213,55 @@ TEST(Aligner, NoiseEndsInAnErrorOrAFlaggedResult) {
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("does not match"), std::string::npos) << error.what();
   }
+}
+
+// "he was not an ill disposed young man" (pocketsphinx-testdata's LibriVox 0880), in CMU dictionary phones.
+Transcript librivox_0880_transcript() {
+  return {Language::English,
+          {word("he", {"HH", "IY"}), word("was", {"W", "AA", "Z"}), word("not", {"N", "AA", "T"}), word("an", {"AE", "N"}),
+           word("ill", {"IH", "L"}), word("disposed", {"D", "IH", "S", "P", "OW", "Z", "D"}), word("young", {"Y", "AH", "NG"}),
+           word("man", {"M", "AE", "N"})}};
+}
+
+const std::filesystem::path kLibrivox = "/usr/share/pocketsphinx/test/data/librivox";
+
+// An utterance's alignment depends on that utterance alone: an aligner that has aligned other recordings
+// (another speaker, other room noise) first gives the same boundaries and the same confidence, to the bit,
+// as a fresh one.
+TEST(Aligner, ResultDoesNotDependOnWhatTheAlignerAlignedBefore) {
+  VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009.wav");
+  const auto librivox_0880 = kLibrivox / "sense_and_sensibility_01_austen_64kb-0880.wav";
+  if (!std::filesystem::exists(librivox_0880)) GTEST_SKIP() << "pocketsphinx-testdata not installed";
+  const Audio arctic = arctic_a0009(), librivox = load_audio(librivox_0880);
+
+  Aligner fresh;
+  const Timeline arctic_alone = fresh.align(arctic, arctic_a0009_transcript());
+  Aligner other;
+  const Timeline librivox_alone = other.align(librivox, librivox_0880_transcript());
+
+  // other: LibriVox, then ARCTIC; fresh: ARCTIC, then LibriVox.
+  const Timeline arctic_after = other.align(arctic, arctic_a0009_transcript());
+  const Timeline librivox_after = fresh.align(librivox, librivox_0880_transcript());
+  EXPECT_EQ(arctic_after.segments, arctic_alone.segments);
+  EXPECT_EQ(arctic_after.confidence, arctic_alone.confidence);
+  EXPECT_EQ(librivox_after.segments, librivox_alone.segments);
+  EXPECT_EQ(librivox_after.confidence, librivox_alone.confidence);
+
+  // Again after noise, and the same utterance twice in a row.
+  std::mt19937 random(3);
+  std::normal_distribution<float> noise(0.0f, 0.05f);
+  Audio noisy;
+  for (int i = 0; i < 2 * kAlignSampleRate; ++i) noisy.samples.push_back(noise(random));
+  try {
+    other.align(noisy, {Language::English, {word("he", {"HH", "IY"})}});
+  } catch (const Error&) {
+  }
+  const Timeline arctic_after_noise = other.align(arctic, arctic_a0009_transcript());
+  EXPECT_EQ(arctic_after_noise.segments, arctic_alone.segments);
+  EXPECT_EQ(arctic_after_noise.confidence, arctic_alone.confidence);
+  const Timeline arctic_again = other.align(arctic, arctic_a0009_transcript());
+  EXPECT_EQ(arctic_again.segments, arctic_alone.segments);
+  EXPECT_EQ(arctic_again.confidence, arctic_alone.confidence);
 }
 
 TEST(Aligner, UnknownModelDirectoryIsAClearError) {

@@ -24,6 +24,7 @@ extern "C" {
 typedef struct acmod_s acmod_t;
 acmod_t* acmod_init(cmd_ln_t* config, logmath_t* lmath, fe_t* fe, feat_t* fcb);
 void acmod_free(acmod_t* acmod);
+void acmod_start_stream(acmod_t* acmod);
 int acmod_start_utt(acmod_t* acmod);
 int acmod_end_utt(acmod_t* acmod);
 int acmod_set_grow(acmod_t* acmod, int grow_feat);
@@ -317,6 +318,12 @@ int AcousticModel::score(std::span<const float> samples, const std::function<con
   std::transform(samples.begin(), samples.end(), pcm.begin(),
                  [](float s) { return int16(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
   acmod_t* acmod = pocketsphinx_->acmod;
+  // Every stretch is a stream of its own, as ps_decode_raw() makes each file. acmod_start_utt() alone keeps
+  // the front end's noise estimate (5prealpha's -remove_noise, on by default, tracks the noise floor of each
+  // filter band across the utterances of a stream and subtracts it): the features, and so the alignment,
+  // would depend on the audio scored before (the last utterance, or the probe tone of can_select_senones).
+  // Starting the stream resets it, so the estimate starts from this stretch's own first frame.
+  acmod_start_stream(acmod);
   if (acmod_start_utt(acmod) < 0) throw Error("internal: PocketSphinx could not start an utterance");
   const int16* data = pcm.data();
   size_t left = pcm.size();

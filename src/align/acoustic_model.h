@@ -54,7 +54,8 @@ class AcousticModel {
   int context_independent_senones() const { return context_independent_senones_; }
 
   // Computes features for samples (16 kHz mono, one utterance: cepstral mean normalisation over the whole
-  // stretch, as the model was trained), then for each 10 ms frame: asks wanted() which senones the caller
+  // stretch, as the model was trained, and noise estimation from this stretch alone: the result does not
+  // depend on earlier calls), then for each 10 ms frame: asks wanted() which senones the caller
   // needs, and calls on_frame with the senone costs (indexed by senone; lower is better; only the wanted
   // ones are meaningful, and they are relative to the best of them). Returns the number of frames.
   int score(std::span<const float> samples, const std::function<const std::vector<int>&()>& wanted,

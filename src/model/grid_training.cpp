@@ -5,11 +5,10 @@ namespace vocalip {
 AlignedGridCorpus align_grid_corpus(const std::filesystem::path& grid_dir, GridSplit split, const Progress& progress) {
   const std::vector<GridUtteranceId> ids = grid_utterances(grid_dir, split);
   AlignedGridCorpus corpus;
+  // One aligner for the split: an Aligner's result for an utterance depends on that utterance alone, not on
+  // which others it aligned before or their order (tests/aligner_test.cpp checks it).
+  Aligner aligner;
   for (size_t i = 0; i < ids.size(); ++i) {
-    // A fresh aligner for every utterance (about 20 ms): an Aligner's results depend slightly on what it
-    // aligned before (a boundary moves by a frame now and then), and each utterance's timeline should depend
-    // on that utterance alone, not on which others the split holds or their order.
-    Aligner aligner;
     TrainingUtterance& utterance = corpus.utterances.emplace_back(load_grid_utterance(grid_dir, ids[i], &aligner));
     if (utterance.timeline.low_confidence) {
       corpus.low_confidence.push_back(ids[i].speaker + "/" + ids[i].id);
