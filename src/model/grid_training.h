@@ -1,7 +1,7 @@
 #pragma once
 // Training the default model: the GRID training split (model/grid_corpus.h) with phone timelines from the
-// forced aligner, then train_model. Deterministic: each utterance aligned on its own (a fresh aligner), no
-// threads, ordered containers only, so the same corpus always gives the same model bytes
+// forced aligner, then train_model. Deterministic: one aligner for the split (its results do not depend on
+// what it aligned before), no threads, ordered containers only, so the same corpus always gives the same model bytes
 // (scripts/train_default_model.sh --check compares them).
 #include <filesystem>
 #include <string>
