@@ -6,10 +6,11 @@
 // the measured lips, normalised the same way as the model's units. Prints one table; every row comes from
 // this one run.
 //
-//   synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR]
+//   synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR] [--set NAME=VALUE ...]
 //
 // --development is for choosing parameters without looking at the validation split: it trains on the
-// training split minus every 10th utterance (positions 4, 14, ...) and evaluates on those only.
+// training split minus every 10th utterance (positions 4, 14, ...) and evaluates on those only. --set changes
+// a synthesis option (LipMotionOptions, BlendOptions by name) and is refused without --development.
 // The sets marked "(GRID word timings)" evaluate the same model on timelines built from GRID's own word
 // alignment (timeline_from_word_alignment), for comparison with the earlier benchmark; --no-word-timings
 // leaves them out. --timeline-cache DIR keeps the aligned timelines as JSON labels in DIR and reuses them
@@ -274,21 +275,52 @@ size_t flagged(const std::vector<TrainingUtterance>& utterances) {
   return static_cast<size_t>(std::count_if(utterances.begin(), utterances.end(), [](const auto& u) { return u.timeline.low_confidence; }));
 }
 
+// --set NAME=VALUE (development runs only): one option of "this method" and its ablations.
+void set_option(SynthesisOptions& o, const std::string& assignment) {
+  const size_t equals = assignment.find('=');
+  if (equals == std::string::npos) throw Error("--set wants NAME=VALUE, not '" + assignment + "'");
+  const std::string name = assignment.substr(0, equals);
+  const double value = std::stod(assignment.substr(equals + 1));
+  const std::map<std::string, double*> options = {
+      {"scale_prior", &o.motion.scale_prior},
+      {"gradient_time_scale", &o.motion.gradient_time_scale},
+      {"max_stretch", &o.motion.max_stretch},
+      {"phone_mismatch_cost", &o.motion.phone_mismatch_cost},
+      {"duration_mismatch_cost", &o.motion.duration_mismatch_cost},
+      {"min_overlap", &o.motion.min_overlap},
+      {"relax_seconds", &o.motion.relax_seconds},
+      {"closed_height", &o.motion.closed_height},
+      {"loss_scale", &o.blend.loss_scale},
+      {"min_sigma", &o.blend.min_sigma},
+      {"max_sigma", &o.blend.max_sigma},
+      {"gaussian_spacing", &o.blend.gaussian_spacing},
+  };
+  if (auto it = options.find(name); it != options.end()) *it->second = value;
+  else if (name == "enforce_bilabial_closure") o.motion.enforce_bilabial_closure = value != 0;
+  else throw Error("--set: unknown option '" + name + "'");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache;
   bool development = false, word_timings = true;
+  std::vector<std::string> settings;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc) grid = argv[++i];
     else if (arg == "--development") development = true;
     else if (arg == "--no-word-timings") word_timings = false;
     else if (arg == "--timeline-cache" && i + 1 < argc) cache = argv[++i];
+    else if (arg == "--set" && i + 1 < argc) settings.push_back(argv[++i]);
     else {
-      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR]\n";
+      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR] [--set NAME=VALUE ...]\n";
       return 2;
     }
+  }
+  if (!settings.empty() && !development) {
+    std::cerr << "synthesis_accuracy: --set is for --development runs only (parameters are never tuned on the validation split)\n";
+    return 2;
   }
   try {
     const auto clock_start = std::chrono::steady_clock::now();
@@ -360,6 +392,7 @@ int main(int argc, char** argv) {
 
     SynthesisOptions ours;
     ours.fps = kEvaluationFps;
+    for (const std::string& setting : settings) set_option(ours, setting);
     SynthesisOptions first_instance = ours, gradient_descent = ours, no_enforcement = ours;
     first_instance.motion.selection = UnitSelection::FirstInstance;
     gradient_descent.motion.solver = ScaleSolver::GradientDescent;

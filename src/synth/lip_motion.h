@@ -35,9 +35,10 @@ enum class ScaleSolver { Exact, GradientDescent };     // GradientDescent: the p
 struct LipMotionOptions {
   UnitSelection selection = UnitSelection::Viterbi;
   ScaleSolver solver = ScaleSolver::Exact;
-  // Defaults chosen on a development split of the GRID training data (synthesis_accuracy --development).
-  double scale_prior = 0.1;            // model units^2 * s: a 10 % scale change costs about one poor join
-  double gradient_time_scale = 0.04;   // s
+  // Defaults chosen on a development split of the GRID training data with forced-aligned timelines
+  // (synthesis_accuracy --development --set NAME=VALUE).
+  double scale_prior = 0.2;            // model units^2 * s: a 10 % scale change costs about two poor joins
+  double gradient_time_scale = 0.02;   // s
   // A part is stretched at most this much; beyond that it plays at this stretch and holds (the vowel in its
   // middle, a context at its far end), because a long vowel is a held mouth, not a slow-motion one.
   double max_stretch = 2.5;
@@ -45,12 +46,17 @@ struct LipMotionOptions {
   // target (AE for AA, the first half of AY for AA) or one warped far from its own timing fits worse.
   double phone_mismatch_cost = 0.01;     // per unit whose source phone (or diphthong half) differs
   double duration_mismatch_cost = 0.02;  // times sum over parts of log(new / source duration)^2
-  double min_overlap = 0.04;    // s: neighbours closer than this still cross-fade over at least this long
-  double relax_seconds = 0.3;  // s: from any opening to neutral in a pause (GRID speakers relax slowly)
+  // s: neighbours closer than this still cross-fade over at least this long. It also bridges the short
+  // pauses (30-60 ms) the aligner puts between words spoken in one breath: the mouth does not relax there.
+  double min_overlap = 0.1;
+  double relax_seconds = 0.5;  // s: from any opening to neutral in a pause (GRID speakers relax slowly)
   // Bilabials must close the mouth. The units carry the closure where the data does; where the estimate
   // stays above closed_height through a p/b/m segment, its height is pulled to 0 over the segment's middle.
   bool enforce_bilabial_closure = true;
-  double closed_height = 0.1;  // model units
+  // Model units. About as closed as the measured mouth in relaxed pauses (their 90th percentile height is
+  // about 0.35 in the default model's units): a unit that gets that low already closes; pulling it further
+  // down to 0 made the estimate worse on the development split.
+  double closed_height = 0.3;
 };
 
 struct PlacedUnit {
