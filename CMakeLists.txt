@@ -22,6 +22,8 @@ find_path(MECAB_INCLUDE_DIR mecab.h REQUIRED)
 # Lip capture: ffmpeg's libraries decode the video and its audio; dlib finds the face and fits the landmarks.
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
 find_package(dlib REQUIRED)
+# Preview video: cairo draws the frames (the ffmpeg program encodes them).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Where the acoustic model and dictionaries live on Debian; overridable at run time (see README).
 set(VOCALIP_POCKETSPHINX_MODEL_DIR "/usr/share/pocketsphinx/model/en-us" CACHE PATH "pocketsphinx-en-us model")
@@ -46,7 +48,7 @@ target_compile_definitions(vocalip_lib PRIVATE
   VOCALIP_ESPEAK_DATA_DIR="${VOCALIP_ESPEAK_DATA_DIR}")
 target_link_libraries(vocalip_lib PUBLIC
   PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK
-  nlohmann_json::nlohmann_json ${MECAB_LIBRARY})
+  nlohmann_json::nlohmann_json ${MECAB_LIBRARY} PkgConfig::CAIRO)
 target_link_libraries(vocalip_lib PRIVATE PkgConfig::FFMPEG dlib::dlib)
 
 file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

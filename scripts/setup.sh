@@ -17,6 +17,7 @@ packages=(
   sox
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
   libdlib-dev libdlib-data
+  libcairo2-dev
 )
 
 if [ "${VOCALIP_SKIP_APT:-0}" != 1 ]; then

@@ -21,6 +21,7 @@ Run add_animate_command(CLI::App& app);
 Run add_capture_command(CLI::App& app);
 Run add_train_command(CLI::App& app);
 Run add_model_command(CLI::App& app);
+Run add_render_command(CLI::App& app);
 
 // What an utterance is given as: audio with its text, text alone, or labels (with or without audio).
 struct UtteranceInput {
