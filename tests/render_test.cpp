@@ -172,6 +172,20 @@ TEST(Render, PreviewOfRealSpeechIsFrameExactWithItsAudioAndItsMouthFollowsTheWei
   EXPECT_GT(closed_frames, 0);
 }
 
+TEST(Render, LabelsAtAnotherFrameRateToANonAsciiPathStayFrameExact) {
+  VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009_phone.lab");
+  const std::filesystem::path arctic = testing::shared_data() / "cmu-arctic";
+  TempDir dir;
+  const std::filesystem::path output = dir / "プレビュー.mp4";
+  CommandResult result = run_cli("render " + quoted(arctic / "arctic_a0009.wav") + " --labels " +
+                                 quoted(arctic / "arctic_a0009_phone.lab") + " --fps 25 --no-strip -o " + quoted(output));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const double duration = load_audio(arctic / "arctic_a0009.wav").duration();
+  const size_t frames = preview_frame_count(duration, 25);
+  EXPECT_EQ(probe(output, "v:0", "nb_read_frames,r_frame_rate"), "25/1," + std::to_string(frames));
+  EXPECT_LT(std::abs(double(frames) / 25 - duration), 1.0 / 25);
+}
+
 TEST(Render, TextAloneGivesAVideoWithoutSound) {
   TempDir dir;
   CommandResult result = run_cli("render --text 'Hello there.' --size 320x240 --no-strip --fps 24 -o " + quoted(dir / "hello.mp4"));
