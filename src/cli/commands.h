@@ -18,6 +18,7 @@ using Run = std::function<int()>;
 
 Run add_align_command(CLI::App& app);
 Run add_animate_command(CLI::App& app);
+Run add_batch_command(CLI::App& app);
 Run add_capture_command(CLI::App& app);
 Run add_train_command(CLI::App& app);
 Run add_model_command(CLI::App& app);

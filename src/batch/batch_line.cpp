@@ -1,0 +1,112 @@
+#include "batch/batch_line.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "audio/audio.h"
+#include "core/error.h"
+#include "export/exporter.h"
+#include "model/model_file.h"
+#include "synth/synthesize.h"
+#include "timing/text_timing.h"
+
+namespace vocalip {
+namespace {
+
+class Fnv1a {
+ public:
+  void add(std::string_view bytes) {
+    for (unsigned char c : bytes) hash_ = (hash_ ^ c) * 0x100000001b3ull;
+  }
+  // Length first, so that ("ab", "c") and ("a", "bc") differ.
+  void add_field(std::string_view bytes) {
+    add(std::to_string(bytes.size()) + ":");
+    add(bytes);
+  }
+  std::string hex() const {
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash_));
+    return text;
+  }
+
+ private:
+  uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+std::string read_bytes(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read " + std::string(what) + " '" + path.string() + "'; check the path");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::string line_text(const BatchLine& line) {
+  return line.text_file.empty() ? line.text : read_bytes(line.text_file, "text file");
+}
+
+}  // namespace
+
+BatchResources::BatchResources(const UnitModel& model, double fps) : model_(model), fps_(fps) {
+  Fnv1a hash;
+  hash.add(serialize_model(model));
+  model_identity_ = hash.hex();
+}
+
+const EnglishFrontEnd& BatchResources::english() const { return english_; }
+
+const JapaneseFrontEnd& BatchResources::japanese() const {
+  std::call_once(japanese_loaded_, [this] { japanese_ = std::make_unique<JapaneseFrontEnd>(); });
+  return *japanese_;
+}
+
+std::string line_content_hash(const BatchLine& line, const BatchResources& resources) {
+  Fnv1a hash;
+  hash.add_field(kBatchVersion);
+  hash.add_field(resources.model_identity());
+  hash.add_field(std::to_string(resources.fps()));
+  hash.add_field(line.audio.empty() ? "" : std::filesystem::absolute(line.audio).string());
+  hash.add_field(line.audio.empty() ? "" : read_bytes(line.audio, "audio file"));
+  hash.add_field(line_text(line));
+  hash.add_field(line.lang);
+  hash.add_field(line.format);
+  hash.add_field(line.output.string());
+  return hash.hex();
+}
+
+std::string animate_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
+                         bool* low_confidence) {
+  ExportFormat format = export_format_for(line.output, line.format);
+  ExportOptions export_options;
+  if (!line.audio.empty()) export_options.sound_file = std::filesystem::absolute(line.audio).string();
+
+  std::string text = line_text(line);
+  Language language = choose_language(line.lang, text);
+  Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);
+  Timeline timeline;
+  double duration = 0;
+  if (line.audio.empty()) {
+    timeline = timeline_from_text(text, transcript);
+    duration = timeline.segments.back().end;
+  } else {
+    Audio audio = load_audio(line.audio);
+    duration = audio.duration();
+    if (!aligner) aligner = std::make_unique<Aligner>();
+    timeline = aligner->align(audio, transcript);
+  }
+  if (low_confidence) *low_confidence = timeline.low_confidence;
+
+  SynthesisOptions synthesis;
+  synthesis.fps = resources.fps();
+  SynthesisResult result = synthesize(timeline, resources.model(), synthesis);
+  Animation animation{std::move(timeline), std::move(result.weights), std::move(result.lip), duration};
+  return export_bytes(animation, format, export_options);
+}
+
+std::filesystem::path hash_file_of(const std::filesystem::path& output) {
+  return std::filesystem::path(output.string() + ".vocalip-hash");
+}
+
+}  // namespace vocalip

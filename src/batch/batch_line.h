@@ -1,0 +1,53 @@
+#pragma once
+// One line of a batch: its content hash (for skipping unchanged lines) and the work of `vocalip animate` on it.
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "align/aligner.h"
+#include "batch/manifest.h"
+#include "model/unit_model.h"
+#include "text/english.h"
+#include "text/japanese.h"
+
+namespace vocalip {
+
+inline constexpr const char* kBatchVersion = "vocalip 0.1.0";  // in every hash: a new version re-runs all lines
+
+// What every worker shares: loaded once, only read afterwards.
+class BatchResources {
+ public:
+  // The model's identity in hashes is a hash of its serialised bytes, so a retrained model re-runs every line.
+  BatchResources(const UnitModel& model, double fps);
+
+  const UnitModel& model() const { return model_; }
+  const std::string& model_identity() const { return model_identity_; }
+  double fps() const { return fps_; }
+  const EnglishFrontEnd& english() const;
+  // Loaded on first use: a batch without Japanese never loads the MeCab dictionary. Thread-safe.
+  const JapaneseFrontEnd& japanese() const;
+
+ private:
+  const UnitModel& model_;
+  std::string model_identity_;
+  double fps_;
+  EnglishFrontEnd english_;
+  mutable std::once_flag japanese_loaded_;
+  mutable std::unique_ptr<JapaneseFrontEnd> japanese_;
+};
+
+// FNV-1a (64 bit) of everything the output depends on: the audio's bytes and path (rhubarb-json names it), the
+// transcript, lang, format, output name, fps, model identity and kBatchVersion. Hex. Throws Error if the audio or
+// text file cannot be read.
+std::string line_content_hash(const BatchLine& line, const BatchResources& resources);
+
+// The output file's contents, exactly as `vocalip animate` writes them for the same inputs. aligner: this
+// thread's own (Aligner is not thread-safe); made on first need, so text-only batches never load it.
+// low_confidence is set when the audio matches the transcript poorly. Throws Error with a one-line reason.
+std::string animate_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
+                         bool* low_confidence = nullptr);
+
+// The sidecar that records the hash an output was made from: <output>.vocalip-hash.
+std::filesystem::path hash_file_of(const std::filesystem::path& output);
+
+}  // namespace vocalip
