@@ -127,8 +127,11 @@ void expect_continuous(const SynthesisResult& r) {
   }
 }
 
-// At every p/b/m the estimated height and the height the weights show reach the closed level.
-void expect_closures(const Timeline& timeline, const SynthesisResult& r, double closed_height) {
+// At every p/b/m the estimated height reaches the closed level of measured lips, and the height the weights
+// show reaches the closed level of a rig.
+void expect_closures(const Timeline& timeline, const SynthesisResult& r) {
+  const double closed_height = LipMotionOptions{}.closed_height;
+  const double rig_closed_height = SynthesisOptions{}.rig_closed_height;
   for (size_t s = 0; s < timeline.segments.size(); ++s) {
     if (lip_group(timeline, s) != "bilabial") continue;
     const PhoneSegment& seg = timeline.segments[s];
@@ -142,7 +145,7 @@ void expect_closures(const Timeline& timeline, const SynthesisResult& r, double 
       if (t >= seg.start - tolerance && t <= seg.end + tolerance) shown = std::min(shown, r.reproduction.samples[k].height);
     }
     EXPECT_LE(estimated, closed_height) << seg.phone << " at " << seg.start;
-    EXPECT_LE(shown, closed_height) << seg.phone << " at " << seg.start;
+    EXPECT_LE(shown, rig_closed_height) << seg.phone << " at " << seg.start;
   }
 }
 
@@ -256,7 +259,7 @@ TEST(Synthesis, WeightsAreBoundedContinuousAndCloseAtBilabials) {
   const SynthesisResult r = synthesize(t, model);
   expect_finite_and_bounded(r);
   expect_continuous(r);
-  expect_closures(t, r, LipMotionOptions{}.closed_height);
+  expect_closures(t, r);
   EXPECT_EQ(r.weights.targets, (std::vector<std::string>{"a", "i", "u", "e", "o"}));
   EXPECT_EQ(r.weights.frames(), static_cast<size_t>(3.6 * 30) + 1);
   EXPECT_EQ(r.lip.samples.size(), r.weights.frames());
@@ -378,7 +381,7 @@ TEST(GridSynthesis, HeldOutSentencesGivePlausibleAnimation) {
     const SynthesisResult r = synthesize(t, model);
     expect_finite_and_bounded(r);
     expect_continuous(r);
-    expect_closures(t, r, LipMotionOptions{}.closed_height);
+    expect_closures(t, r);
     // The mouth opens for speech: every vowel's peak height is clearly above the neutral.
     for (const PlacedUnit& u : r.motion.units) {
       double peak = -1;

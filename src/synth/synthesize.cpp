@@ -69,7 +69,7 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
                                    options.fps, duration, options.blend);
   result.weights = std::move(fit.weights);
   if (options.motion.enforce_bilabial_closure)
-    close_weights_at_bilabials(timeline, result.targets, options.motion.closed_height, result.weights);
+    close_weights_at_bilabials(timeline, result.targets, options.rig_closed_height, result.weights);
   result.lip = resample(result.motion.trajectory, options.fps, result.weights.frames());
   result.reproduction = reproduce_lips(result.weights, result.targets);
   return result;
