@@ -318,6 +318,38 @@ TEST(Batch, KilledRunLeavesOnlyWholeFilesAndTheReRunCompletesTheRest) {
   EXPECT_EQ(temporary_files(dir.path()), std::vector<std::string>{});
 }
 
+TEST(Batch, JsonLinesWithJapaneseTextFilesEqualSingleRuns) {
+  REQUIRE_REAL_SPEECH();
+  VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
+  const std::filesystem::path ja = shared_data() / "ja-speech/commonvoice-ja-beatrice-trainer";
+  const std::vector<Speech> english = real_speech();
+  TempDir dir;
+  // Two Japanese lines and an English one on two workers: the Japanese front end is loaded once, on first need.
+  struct Line {
+    std::filesystem::path audio, text_file;
+    std::string lang, output;
+  };
+  write_file(dir / "en.txt", english[6].text);
+  const std::vector<Line> lines = {{ja / "common_voice_ja_38833628.flac", ja / "common_voice_ja_38833628.txt", "ja", "ja0.json"},
+                                   {english[6].audio, dir / "en.txt", "en", "en.json"},
+                                   {ja / "common_voice_ja_38843402.flac", ja / "common_voice_ja_38843402.txt", "auto", "ja1.csv"}};
+  std::string jsonl;
+  for (const Line& line : lines)
+    jsonl += nlohmann::json{{"audio", line.audio.string()}, {"text_file", line.text_file.string()}, {"lang", line.lang},
+                            {"output", line.output}}.dump() + "\n";
+  write_file(dir / "m.jsonl", jsonl);  // relative outputs: beside the manifest
+  auto run = run_cli("batch " + shell_quoted(dir / "m.jsonl") + " --jobs 2");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  for (const Line& line : lines) {
+    auto single = run_cli("animate " + shell_quoted(line.audio) + " --text-file " + shell_quoted(line.text_file) + " --lang " +
+                          line.lang + " -o " + shell_quoted(dir / ("single-" + line.output)));
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const std::string expected = read_file(dir / ("single-" + line.output));
+    ASSERT_FALSE(expected.empty()) << line.output;
+    EXPECT_EQ(read_file(dir / line.output), expected) << line.output;
+  }
+}
+
 TEST(Batch, FolderOfAudioWithSameNamedTranscripts) {
   REQUIRE_REAL_SPEECH();
   std::vector<Speech> speech = real_speech();
