@@ -121,14 +121,7 @@ double interpolate(const std::vector<std::pair<double, double>>& keys, double t)
   return keys.back().second;
 }
 
-std::string error_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
+using ::vocalip::testing::error_of;
 
 // --- An independent VMD reader, from the format description (Vocaloid Motion Data 0002). ---
 

@@ -14,14 +14,7 @@
 namespace vocalip {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::vocalip::testing::error_of;
 
 constexpr const char* kGridHeader = "frame,time_s,mouth_width,inner_height,outer_height,interocular,face_ok\n";
 

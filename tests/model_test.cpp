@@ -18,14 +18,7 @@
 namespace vocalip {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::vocalip::testing::error_of;
 
 const TargetShape& target(const UnitModel& model, const std::string& name) {
   for (const TargetShape& t : model.targets)

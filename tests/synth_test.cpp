@@ -17,14 +17,7 @@
 namespace vocalip {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::vocalip::testing::error_of;
 
 // ---- a small hand-made model: every vowel target has two instances (a strong and a weak opening) that
 // rise from closed to the target and fall back, under the back-off key (*, v, *) ----

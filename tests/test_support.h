@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the tests: where the shared real-data corpus is, temporary folders, running the CLI.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace vocalip::testing {
@@ -36,6 +37,9 @@ struct CommandResult {
 
 // Runs the vocalip CLI with the given argument string (shell syntax) and captures its output.
 CommandResult run_cli(const std::string& args);
+
+// The message of the vocalip::Error that action throws; "" if it throws none.
+std::string error_of(const std::function<void()>& action);
 
 std::string read_file(const std::filesystem::path& path);
 void write_file(const std::filesystem::path& path, const std::string& contents);

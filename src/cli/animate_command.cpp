@@ -9,8 +9,6 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "export/exporter.h"
-#include "model/default_model.h"
-#include "model/model_file.h"
 #include "synth/synthesize.h"
 
 namespace vocalip::cli {
@@ -49,9 +47,8 @@ int run_animate(const AnimateOptions& options) {
   export_options.vmd_morph_names = target_map(options.vmd_morphs, "--vmd-morph");
   export_options.live2d_parameters = target_map(options.live2d_parameters, "--live2d-param");
   if (!options.input.audio.empty()) export_options.sound_file = std::filesystem::absolute(options.input.audio).string();
-  std::optional<UnitModel> own_model;
-  if (!options.model.empty()) own_model = load_model(options.model);
-  const UnitModel& model = own_model ? *own_model : default_model();
+  const ChosenModel chosen_model(options.model);
+  const UnitModel& model = chosen_model.get();
 
   Utterance utterance = read_utterance(options.input);
   SynthesisOptions synthesis;

@@ -9,8 +9,6 @@
 #include "batch/batch_runner.h"
 #include "cli/commands.h"
 #include "core/error.h"
-#include "model/default_model.h"
-#include "model/model_file.h"
 #include "synth/synthesize.h"
 
 namespace vocalip::cli {
@@ -51,9 +49,8 @@ int run_batch_command(const BatchOptions& options) {
                 " to " + std::to_string(int(kMaxFps)));
   if (!options.output_dir.empty() && !std::filesystem::is_directory(options.manifest))
     throw Error("--output-dir is for a folder of audio files; a manifest names each output itself");
-  std::optional<UnitModel> own_model;
-  if (!options.model.empty()) own_model = load_model(options.model);
-  const UnitModel& model = own_model ? *own_model : default_model();
+  const ChosenModel chosen_model(options.model);
+  const UnitModel& model = chosen_model.get();
 
   Manifest manifest = read_manifest(options.manifest, options.output_dir);
   if (!options.output_dir.empty()) std::filesystem::create_directories(options.output_dir);

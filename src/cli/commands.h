@@ -11,6 +11,7 @@
 
 #include "audio/audio.h"
 #include "core/timeline.h"
+#include "model/unit_model.h"
 
 namespace vocalip::cli {
 
@@ -46,6 +47,17 @@ struct Utterance {
 // Shows progress on stderr for long audio and warns when the audio matches the text poorly (unless quiet).
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt);
+
+// The unit model of --model PATH, or the built-in one when PATH is empty.
+class ChosenModel {
+ public:
+  explicit ChosenModel(const std::string& path);
+  const UnitModel& get() const { return own_ ? *own_ : *built_in_; }
+
+ private:
+  std::optional<UnitModel> own_;
+  const UnitModel* built_in_ = nullptr;
+};
 
 // "vocalip: aligning 42%" on one line of stderr, redrawn as it goes; a newline when done. Only on a terminal:
 // redrawn lines in a log file are noise.

@@ -9,6 +9,8 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "labels/labels.h"
+#include "model/default_model.h"
+#include "model/model_file.h"
 #include "text/english.h"
 #include "text/japanese.h"
 #include "timing/text_timing.h"
@@ -37,6 +39,13 @@ Transcript read_transcript(const std::string& text, Language language) {
 }
 
 }  // namespace
+
+ChosenModel::ChosenModel(const std::string& path) {
+  if (path.empty())
+    built_in_ = &default_model();
+  else
+    own_ = load_model(path);
+}
 
 ProgressLine::ProgressLine(std::string what, bool enabled)
     : what_(std::move(what)), enabled_(enabled && isatty(STDERR_FILENO)) {}

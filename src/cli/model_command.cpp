@@ -3,8 +3,6 @@
 #include <memory>
 
 #include "cli/commands.h"
-#include "model/default_model.h"
-#include "model/model_file.h"
 #include "model/model_info.h"
 
 namespace vocalip::cli {
@@ -17,7 +15,7 @@ Run add_model_command(CLI::App& app) {
   info->add_option("model", *path, "Model file (default: the built-in model)");
   return [info, path] {
     if (!info->parsed()) return -1;
-    std::cout << model_info(path->empty() ? default_model() : load_model(*path));
+    std::cout << model_info(ChosenModel(*path).get());
     return 0;
   };
 }

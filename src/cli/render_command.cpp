@@ -13,8 +13,6 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
-#include "model/default_model.h"
-#include "model/model_file.h"
 #include "render/preview.h"
 #include "render/video_writer.h"
 #include "synth/synthesize.h"
@@ -62,9 +60,8 @@ int run_render(const RenderOptions& options) {
   const std::filesystem::path output(options.output);
   if (output.has_parent_path() && !std::filesystem::is_directory(output.parent_path()))
     throw Error("cannot write '" + options.output + "': the folder does not exist");
-  std::optional<UnitModel> own_model;
-  if (!options.model.empty()) own_model = load_model(options.model);
-  const UnitModel& model = own_model ? *own_model : default_model();
+  const ChosenModel chosen_model(options.model);
+  const UnitModel& model = chosen_model.get();
 
   Utterance utterance = read_utterance(options.input);
   SynthesisOptions synthesis;
