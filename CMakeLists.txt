@@ -61,6 +61,10 @@ enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(tools)
+option(VOCALIP_FUZZ "Build libFuzzer targets (clang)" OFF)
+if(VOCALIP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Bundled examples, made by the project itself: espeak-ng (English) and Open JTalk (Japanese) speak the
 # example texts at build time. No recorded speech is shipped.

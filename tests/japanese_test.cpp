@@ -119,6 +119,12 @@ TEST(JapaneseFrontEnd, ReadsTheRealSampleTranscript) {
   EXPECT_EQ(read_phones(text), (Phones{"ky", "o:", "w", "a", "i", "i", "t", "e", "N", "k", "i", "d", "a"}));
 }
 
+// Found by fuzz/japanese_fuzzer: a point before digits was joined into the number run, which then had no
+// reading (an empty optional was read). The point is not part of the number; the digits still read.
+TEST(JapaneseFrontEnd, PointBeforeDigitsIsNotJoinedIntoTheNumber) {
+  EXPECT_EQ(read_phones(".11"), read_phones("11"));
+}
+
 TEST(JapaneseFrontEnd, ReadsKanjiByTheDictionaryPronunciation) {
   Transcript transcript = front_end().read("今日は良い天気ですね");
   ASSERT_GE(transcript.words.size(), 6u);

@@ -51,7 +51,9 @@ TEST(LabelledTrack, InvalidFramesAreWrittenAsNullNotAsNumbers) {
 
 TEST(LabelledTrack, RejectsWhatIsNotATrackWithTheSourceName) {
   for (const char* text : {"", "{}", "[1,2]", R"({"format":"vocalip-lip-track","version":7})",
-                           R"({"format":"vocalip-lip-track","version":1,"speaker":"a","frames":{"time":[0,1]}})"}) {
+                           R"({"format":"vocalip-lip-track","version":1,"speaker":"a","frames":{"time":[0,1]}})",
+                           // Found by fuzz/lip_track_fuzzer: header members of the wrong type.
+                           R"({"format":{"time":[0]},"version":1})", R"({"format":"vocalip-lip-track","version":"1"})"}) {
     try {
       parse_labelled_track(text, "take.json");
       FAIL() << text;

@@ -445,6 +445,8 @@ TEST(JsonTimeline, Errors) {
   };
   expect_parse_error("{\"version\":1,", LabelFormat::Json, {"not a valid JSON", "line 1"});
   expect_parse_error("[1, 2]", LabelFormat::Json, {"must be an object"});
+  // Found by fuzz/labels_fuzzer: a number too large for a double is nlohmann's out_of_range, not parse_error.
+  expect_parse_error("{\"version\":1e999}", LabelFormat::Json, {"not a valid JSON", "overflow"});
   expect_parse_error(with("", one), LabelFormat::Json, {"no \"version\""});
   expect_parse_error(with("\"version\":2", one), LabelFormat::Json, {"version 2", "not supported"});
   expect_parse_error(with("\"version\":1,\"language\":\"fr\"", one), LabelFormat::Json, {"\"en\" or \"ja\"", "\"fr\""});

@@ -50,9 +50,10 @@ LabelledLipTrack parse_labelled_track(std::string_view text, std::string_view so
   const std::string where(source_name);
   auto fail = [&](const std::string& what) -> Error { return Error(where + ": " + what); };
   Json document = Json::parse(text, nullptr, false);
-  if (document.is_discarded() || !document.is_object() || document.value("format", "") != kFormatName)
+  // Json defaults, so that a member of another type compares unequal instead of throwing type_error.
+  if (document.is_discarded() || !document.is_object() || document.value("format", Json()) != kFormatName)
     throw fail("not a vocalip lip track (make one with vocalip capture)");
-  if (document.value("version", 0) != kVersion)
+  if (document.value("version", Json(0)) != kVersion)
     throw fail("lip track version " + document.value("version", Json(0)).dump() + " is not supported (this vocalip reads version " +
                std::to_string(kVersion) + ")");
   LabelledLipTrack track;

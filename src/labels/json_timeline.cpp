@@ -32,7 +32,7 @@ std::string without_exception_tag(const std::string& message) {
 Json parse_json(std::string_view text) {
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& error) {
+  } catch (const Json::exception& error) {  // parse_error, and out_of_range for a number beyond a double
     throw Error("not a valid JSON timeline: " + without_exception_tag(error.what()));
   }
 }

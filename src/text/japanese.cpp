@@ -435,8 +435,9 @@ std::vector<const MeCab::Node*> join_number_runs(const MeCab::Node* first, std::
     if (node->stat == MECAB_BOS_NODE || node->stat == MECAB_EOS_NODE) continue;
     std::string surface(node->surface, node->length);
     bool touches_previous = node->rlength == node->length;  // no space before it
+    // The run must start with a digit (".11" is a point, then 11): only then does surface_reading read it.
     if (!nodes.empty() && touches_previous && is_number_part(decode_utf8(surfaces.back())) &&
-        is_number_part(decode_utf8(surface))) {
+        digit_value(decode_utf8(surfaces.back()).front()) && is_number_part(decode_utf8(surface))) {
       surfaces.back() += surface;
       continue;
     }

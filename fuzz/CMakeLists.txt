@@ -1,0 +1,18 @@
+# libFuzzer harnesses for the readers; only with -DVOCALIP_FUZZ=ON and clang (see scripts/fuzz.sh).
+# Configure the library with -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link" so the code under
+# test is instrumented too.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "VOCALIP_FUZZ needs clang (CC=clang CXX=clang++)")
+endif()
+
+set(VOCALIP_FUZZERS labels model lip_track manifest english japanese)
+foreach(name IN LISTS VOCALIP_FUZZERS)
+  add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
+  target_link_libraries(${name}_fuzzer PRIVATE vocalip_lib)
+  target_compile_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined -Wall -Wextra)
+  target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()
+add_custom_target(fuzzers)
+foreach(name IN LISTS VOCALIP_FUZZERS)
+  add_dependencies(fuzzers ${name}_fuzzer)
+endforeach()
