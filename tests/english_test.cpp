@@ -282,3 +282,18 @@ TEST(EnglishRead, ReadsGridSentences) {
 
 }  // namespace
 }  // namespace vocalip
+
+namespace vocalip {
+namespace {
+
+TEST(EspeakInput, ControlCharactersAndBrokenUtf8BecomeSpacesOfTheSameLength) {
+  EXPECT_EQ(espeak::printable_utf8("caf\xC3\xA9 ok"), "caf\xC3\xA9 ok");      // é kept
+  EXPECT_EQ(espeak::printable_utf8("a\x01" "b\r\x0b" "c\x7f"), "a b  c ");     // controls
+  EXPECT_EQ(espeak::printable_utf8("x\xE7\x87y"), "x  y");                    // truncated sequence
+  EXPECT_EQ(espeak::printable_utf8("\xC0\xAF"), "  ");                        // overlong '/'
+  EXPECT_EQ(espeak::printable_utf8("\xED\xA0\x80"), "   ");                   // a surrogate
+  EXPECT_EQ(espeak::printable_utf8(std::string("n\0t", 3)), "n t");
+}
+
+}  // namespace
+}  // namespace vocalip

@@ -10,6 +10,8 @@
 namespace vocalip {
 namespace {
 
+using ::vocalip::testing::error_of;
+
 LabelledLipTrack sample_track() {
   LabelledLipTrack track;
   track.speaker = "anna";
@@ -60,6 +62,24 @@ TEST(LabelledTrack, RejectsWhatIsNotATrackWithTheSourceName) {
     } catch (const Error& e) {
       EXPECT_EQ(std::string(e.what()).rfind("take.json: ", 0), 0u) << e.what();
     }
+  }
+}
+
+// fuzz/findings/lip_track_labelled_float_to_int_overflow: a flag of 1e99 was converted to int (undefined).
+TEST(LabelledTrack, FlagsOtherThanZeroOrOneAreRejected) {
+  std::string text = format_labelled_track(sample_track());
+  const size_t at = text.find("\"valid\": [");
+  ASSERT_NE(at, std::string::npos);
+  for (const char* bad : {"1e99", "2", "-1", "0.5", "\"1\""}) {
+    std::string broken = text;
+    broken.insert(at + 10, std::string(bad) + ",");
+    broken.replace(broken.find("\"time\": ["), 9, "\"time\": [-1,");
+    broken.replace(broken.find("\"width\": ["), 10, "\"width\": [null,");
+    broken.replace(broken.find("\"inner_height\": ["), 17, "\"inner_height\": [null,");
+    broken.replace(broken.find("\"outer_height\": ["), 17, "\"outer_height\": [null,");
+    broken.replace(broken.find("\"face_scale\": ["), 15, "\"face_scale\": [null,");
+    broken.replace(broken.find("\"bridged\": ["), 12, "\"bridged\": [0,");
+    EXPECT_NE(error_of([&] { parse_labelled_track(broken, "t.json"); }).find("must be 0 or 1"), std::string::npos) << bad;
   }
 }
 

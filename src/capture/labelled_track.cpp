@@ -21,6 +21,13 @@ double rounded(double value, double step) { return std::round(value / step) * st
 
 Json measured(double value, bool valid) { return valid ? Json(rounded(value, 1e-3)) : Json(nullptr); }
 
+// A 0/1 flag column entry (true/false accepted too); anything else is an error, not a number to convert.
+bool flag(const Json& value, const char* column, size_t frame) {
+  if (value.is_boolean()) return value.get<bool>();
+  if (value.is_number() && (value.get<double>() == 0 || value.get<double>() == 1)) return value.get<double>() == 1;
+  throw Error(std::string("\"") + column + "\" of frame " + std::to_string(frame) + " must be 0 or 1");
+}
+
 }  // namespace
 
 std::string format_labelled_track(const LabelledLipTrack& track) {
@@ -70,8 +77,8 @@ LabelledLipTrack parse_labelled_track(std::string_view text, std::string_view so
     for (size_t k = 0; k < time.size(); ++k) {
       LipFrame frame;
       frame.time = time[k].get<double>();
-      frame.valid = (*columns[4])[k].get<int>() != 0;
-      frame.bridged = (*columns[5])[k].get<int>() != 0;
+      frame.valid = flag((*columns[4])[k], "valid", k);
+      frame.bridged = flag((*columns[5])[k], "bridged", k);
       if (frame.valid) {
         frame.width = (*columns[0])[k].get<double>();
         frame.inner_height = (*columns[1])[k].get<double>();

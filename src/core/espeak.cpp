@@ -87,8 +87,34 @@ void append_mnemonics(std::string_view output, std::vector<std::string>& mnemoni
 
 bool is_pause(std::string_view mnemonic) { return !mnemonic.empty() && mnemonic.front() == '_'; }
 
+std::string printable_utf8(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char lead = text[i];
+    const size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    char32_t code = length == 1 ? lead : length == 2 ? lead & 0x1F : length == 3 ? lead & 0x0F : lead & 0x07;
+    for (size_t k = 1; valid && k < length; ++k) {
+      const unsigned char next = text[i + k];
+      valid = (next & 0xC0) == 0x80;
+      code = (code << 6) | (next & 0x3F);
+    }
+    // Overlong forms, surrogates and code points beyond Unicode are as invalid as stray bytes.
+    static constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    valid = valid && code >= kSmallest[length] && code <= 0x10FFFF && !(code >= 0xD800 && code <= 0xDFFF);
+    const bool control = code < 0x20 || (code >= 0x7F && code <= 0x9F);
+    if (valid && !control)
+      out.append(text.substr(i, length));
+    else
+      out.push_back(' ');
+    i += valid ? length : 1;
+  }
+  return out;
+}
+
 std::vector<std::string> text_to_phonemes(std::string_view text, std::string_view voice) {
-  std::string terminated(text);
+  std::string terminated = printable_utf8(text);
   auto lock = Library::instance().use(voice);
   std::vector<std::string> mnemonics;
   // espeak_TextToPhonemes translates one clause per call and advances the pointer; null at the end.
@@ -102,7 +128,7 @@ std::vector<std::string> text_to_phonemes(std::string_view text, std::string_vie
 }
 
 Speech speak(std::string_view text, std::string_view voice) {
-  std::string terminated(text);
+  std::string terminated = printable_utf8(text);
   auto lock = Library::instance().use(voice);
   Speech speech;
   espeak_ERROR result = espeak_Synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0,

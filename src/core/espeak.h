@@ -15,6 +15,12 @@ bool is_pause(std::string_view mnemonic);
 // The phonemes of the text as the voice would read it, in order (pauses left out).
 std::vector<std::string> text_to_phonemes(std::string_view text, std::string_view voice);
 
+// The text with every control character and every byte that is not part of valid UTF-8 replaced by a space
+// (same length, so text positions in espeak's events still match): espeak-ng is handed printable UTF-8 only.
+// Note: fuzz/findings/english_espeak_heap_use_after_free still makes espeak-ng 1.51 read freed memory after
+// this cleaning; its cause inside espeak-ng is not known yet.
+std::string printable_utf8(std::string_view text);
+
 struct PhonemeEvent {
   std::string mnemonic;
   double start = 0;       // seconds from the start of the speech
