@@ -36,19 +36,7 @@ const LipTrack& captured(const std::string& speaker, const std::string& id) {
   return it->second;
 }
 
-double correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  double mean_a = 0, mean_b = 0;
-  for (size_t i = 0; i < a.size(); ++i) mean_a += a[i], mean_b += b[i];
-  mean_a /= a.size();
-  mean_b /= b.size();
-  double ab = 0, aa = 0, bb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    ab += (a[i] - mean_a) * (b[i] - mean_b);
-    aa += (a[i] - mean_a) * (a[i] - mean_a);
-    bb += (b[i] - mean_b) * (b[i] - mean_b);
-  }
-  return ab / std::sqrt(aa * bb);
-}
+using ::vocalip::testing::correlation;
 
 double mean_absolute_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double sum = 0;

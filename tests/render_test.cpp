@@ -63,17 +63,7 @@ std::vector<int> mouth_openings(const std::filesystem::path& video, const Previe
   return openings;
 }
 
-double correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  const double n = double(a.size());
-  const double mean_a = std::accumulate(a.begin(), a.end(), 0.0) / n, mean_b = std::accumulate(b.begin(), b.end(), 0.0) / n;
-  double ab = 0, aa = 0, bb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    ab += (a[i] - mean_a) * (b[i] - mean_b);
-    aa += (a[i] - mean_a) * (a[i] - mean_a);
-    bb += (b[i] - mean_b) * (b[i] - mean_b);
-  }
-  return ab / std::sqrt(aa * bb);
-}
+using ::vocalip::testing::correlation;
 
 size_t centre_frame(const PhoneSegment& segment, double fps) { return size_t(std::lround((segment.start + segment.end) / 2 * fps)); }
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace vocalip::testing {
 
@@ -40,6 +41,9 @@ CommandResult run_cli(const std::string& args);
 
 // The message of the vocalip::Error that action throws; "" if it throws none.
 std::string error_of(const std::function<void()>& action);
+
+// Pearson correlation of two equally long series.
+double correlation(const std::vector<double>& a, const std::vector<double>& b);
 
 std::string read_file(const std::filesystem::path& path);
 void write_file(const std::filesystem::path& path, const std::string& contents);
