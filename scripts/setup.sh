@@ -18,6 +18,8 @@ packages=(
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
   libdlib-dev libdlib-data
   libcairo2-dev
+  libtinygltf-dev libcpp-httplib-dev
+  chromium
 )
 
 if [ "${VOCALIP_SKIP_APT:-0}" != 1 ]; then
@@ -33,7 +35,13 @@ if [ "${VOCALIP_SKIP_APT:-0}" != 1 ]; then
   fi
   $sudo apt-get update -qq
   $sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+  # Node.js comes with the machine (20+, which Vite needs); Debian's is a fallback only where there is none.
+  command -v npm >/dev/null || $sudo apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null
 fi
+
+# The web viewer and the browser-side readers of the tests: three.js, three-vrm, Vite, Playwright (which drives
+# Debian's Chromium: it never downloads a browser). Versions are pinned by web/package-lock.json.
+(cd web && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
