@@ -74,4 +74,10 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/examples/hello.wav
   COMMAND ${ESPEAK_NG} -v en-us -s 150 -f ${CMAKE_SOURCE_DIR}/examples/hello.txt -w ${CMAKE_BINARY_DIR}/examples/hello.wav
   DEPENDS ${CMAKE_SOURCE_DIR}/examples/hello.txt
   COMMENT "Synthesising the bundled English example with espeak-ng")
-add_custom_target(examples ALL DEPENDS ${CMAKE_BINARY_DIR}/examples/hello.wav)
+# The test avatar: a VRM 1.0 head with the five vowel expressions (tools/make_vrm_head.cpp).
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/examples/vocalip-head.vrm
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/examples
+  COMMAND make_vrm_head ${CMAKE_BINARY_DIR}/examples/vocalip-head.vrm
+  DEPENDS make_vrm_head
+  COMMENT "Making the VRM test head")
+add_custom_target(examples ALL DEPENDS ${CMAKE_BINARY_DIR}/examples/hello.wav ${CMAKE_BINARY_DIR}/examples/vocalip-head.vrm)

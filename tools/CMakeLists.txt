@@ -2,3 +2,8 @@
 add_executable(train_default_model train_default_model.cpp)
 target_link_libraries(train_default_model PRIVATE vocalip_lib)
 target_compile_options(train_default_model PRIVATE -Wall -Wextra)
+
+# The project's own VRM 1.0 test head (build/examples/vocalip-head.vrm, made by the examples target).
+add_executable(make_vrm_head make_vrm_head.cpp)
+target_link_libraries(make_vrm_head PRIVATE vocalip_lib)
+target_compile_options(make_vrm_head PRIVATE -Wall -Wextra)
