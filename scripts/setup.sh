@@ -17,7 +17,7 @@ packages=(
   sox
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
   libdlib-dev libdlib-data
-  libcairo2-dev
+  libcairo2-dev fonts-ipafont-gothic
   libtinygltf-dev libcpp-httplib-dev
   chromium
 )

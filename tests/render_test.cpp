@@ -102,6 +102,30 @@ TEST(PreviewFrame, MouthOpensWithTheReproducedHeight) {
   EXPECT_GT(dark_pixels[2], 2 * dark_pixels[1]);
 }
 
+// The strip names the words under their phones: a frame changes when only the words change.
+TEST(PreviewFrame, StripShowsTheWordsOfThePhones) {
+  const PreviewLayout layout{640, 480, true};
+  auto frame_pixels = [&](const std::string& first_word, const std::string& second_word) {
+    PreviewContent content;
+    content.weights = {30, {"a", "i", "u", "e", "o"}, std::vector<std::vector<double>>(5, std::vector<double>(30, 0.0))};
+    content.mouth = {0, 30, std::vector<LipSample>(30)};
+    content.duration = 1;
+    content.timeline.segments = {{0, 0.2, "sil", ""},       {0.2, 0.3, "HH", first_word}, {0.3, 0.45, "AH", first_word},
+                                 {0.45, 0.6, "L", first_word}, {0.6, 0.8, "OW", second_word}, {0.8, 1, "sil", ""}};
+    auto surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>(
+        cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layout.width, layout.height), cairo_surface_destroy);
+    draw_preview_frame(surface.get(), content, layout, 15);
+    cairo_surface_flush(surface.get());
+    const unsigned char* data = cairo_image_surface_get_data(surface.get());
+    return std::string(reinterpret_cast<const char*>(data), size_t(cairo_image_surface_get_stride(surface.get())) * layout.height);
+  };
+  const std::string hello = frame_pixels("hello", "hello");
+  EXPECT_NE(hello, frame_pixels("", "")) << "words draw a band";
+  EXPECT_NE(hello, frame_pixels("hallo", "hallo")) << "the band shows the word's text";
+  EXPECT_NE(hello, frame_pixels("hello", "o")) << "a new word starts a new box";
+  EXPECT_NE(hello, frame_pixels("こんにちは", "こんにちは")) << "non-ASCII words are drawn too";
+}
+
 TEST(Render, PreviewOfRealSpeechIsFrameExactWithItsAudioAndItsMouthFollowsTheWeights) {
   VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009.wav");
   const std::filesystem::path wav = testing::shared_data() / "cmu-arctic/arctic_a0009.wav";

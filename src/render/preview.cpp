@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace vocalip {
 namespace {
@@ -135,10 +136,44 @@ void draw_strip(cairo_t* cr, const PreviewContent& content, const PreviewLayout&
     cairo_show_text(cr, segment.phone.c_str());
   }
 
-  // Weight curves: 0 at the bottom of the strip, 1 just under the phone band.
+  // Words: a band under the phones, one box per run of phones of the same word, so that a user finds the
+  // line's text in the timeline. (Consecutive repeats of one word, "the the", share a box: the timeline
+  // keeps each phone's word, not its position in the transcript.)
+  const double word_top = top + phone_band;
+  const double word_band = 0.18 * height;
+  cairo_set_font_size(cr, std::max(8.0, 0.55 * word_band));
+  // cairo's text calls draw every glyph from one font, with no fallback: Japanese words get a font that has
+  // kana and kanji (IPA Gothic, installed by the setup script; fontconfig picks a near one if it is absent).
+  auto select_font_for = [cr](const std::string& text) {
+    const bool ascii = std::all_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+    cairo_select_font_face(cr, ascii ? "sans-serif" : "IPAGothic", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  };
+  for (size_t i = 0; i < content.timeline.segments.size();) {
+    const std::string& word = content.timeline.segments[i].word;
+    size_t end = i + 1;
+    while (end < content.timeline.segments.size() && content.timeline.segments[end].word == word) ++end;
+    const double x0 = x_of(content.timeline.segments[i].start), x1 = x_of(content.timeline.segments[end - 1].end);
+    i = end;
+    if (word.empty() || x1 < 0 || x0 > layout.width) continue;
+    cairo_rectangle(cr, x0, word_top, x1 - x0, word_band);
+    cairo_set_source_rgb(cr, 0.97, 0.97, 0.90);
+    cairo_fill_preserve(cr);
+    set_colour(cr, kInk);
+    cairo_stroke(cr);
+    select_font_for(word);
+    cairo_text_extents_t extents;
+    cairo_text_extents(cr, word.c_str(), &extents);
+    if (extents.x_advance > x1 - x0) continue;
+    cairo_move_to(cr, (x0 + x1 - extents.x_advance) / 2, word_top + word_band / 2 + extents.height / 2);
+    cairo_show_text(cr, word.c_str());
+  }
+
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+
+  // Weight curves: 0 at the bottom of the strip, 1 just under the word band.
   const WeightTrack& track = content.weights;
   const double curve_bottom = layout.height - 4;
-  const double curve_height = curve_bottom - (top + phone_band + 4);
+  const double curve_height = curve_bottom - (word_top + word_band + 4);
   const long first = std::max(0L, static_cast<long>(std::floor((time - kStripSeconds / 2) * track.fps)));
   const long last = std::min(static_cast<long>(track.frames()) - 1, static_cast<long>(std::ceil((time + kStripSeconds / 2) * track.fps)));
   cairo_set_line_width(cr, 2);
@@ -150,7 +185,7 @@ void draw_strip(cairo_t* cr, const PreviewContent& content, const PreviewLayout&
       if (j == first) cairo_move_to(cr, x, y); else cairo_line_to(cr, x, y);
     }
     cairo_stroke(cr);
-    cairo_move_to(cr, 6 + 0.05 * layout.width * n, top + phone_band + 0.14 * height);
+    cairo_move_to(cr, 6 + 0.05 * layout.width * n, word_top + word_band + 0.14 * height);
     cairo_show_text(cr, track.targets[n].c_str());
   }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The preview video's frames: a face whose mouth shows the lips the blend weights reproduce, and under it an
-// optional strip with the phone timeline and the weight curves around the current time. Drawing is a pure
+// optional strip with the phone and word timeline and the weight curves around the current time. Drawing is a pure
 // function of the content and the frame number, so any frame can be drawn alone (and tested alone).
 #include <cairo.h>
 
@@ -23,7 +23,7 @@ struct PreviewContent {
 struct PreviewLayout {
   int width = 640;   // pixels
   int height = 480;
-  bool strip = true;  // the phone timeline and weight curves under the face
+  bool strip = true;  // the phones, words and weight curves under the face
 };
 
 // Frames of a preview of `duration` seconds at `fps`: frame k shows time k / fps and lasts 1 / fps, and the
