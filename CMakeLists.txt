@@ -57,6 +57,27 @@ target_link_libraries(vocalip PRIVATE vocalip_lib CLI11::CLI11)
 target_compile_options(vocalip PRIVATE -Wall -Wextra)
 install(TARGETS vocalip vocalip_lib)
 
+# The web viewer of `vocalip view` (web/: three.js, three-vrm): Vite builds it into build/web, installed as
+# share/vocalip/web beside bin/vocalip. It needs web/node_modules (npm ci in web/, done by scripts/setup.sh).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(vocalip PRIVATE PkgConfig::HTTPLIB)
+set(VOCALIP_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/web)
+target_compile_definitions(vocalip PRIVATE VOCALIP_VIEWER_BUILD_DIR="${VOCALIP_VIEWER_BUILD_DIR}")
+find_program(NPM npm)
+if(NPM AND EXISTS ${CMAKE_SOURCE_DIR}/web/node_modules/vite)
+  file(GLOB_RECURSE VOCALIP_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/src/*)
+  add_custom_command(OUTPUT ${VOCALIP_VIEWER_BUILD_DIR}/index.html
+    COMMAND ${NPM} run --silent build -- --outDir ${VOCALIP_VIEWER_BUILD_DIR} --emptyOutDir --logLevel warn
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/web
+    DEPENDS ${VOCALIP_WEB_SOURCES} ${CMAKE_SOURCE_DIR}/web/index.html ${CMAKE_SOURCE_DIR}/web/vite.config.js
+            ${CMAKE_SOURCE_DIR}/web/package-lock.json
+    COMMENT "Building the web viewer with Vite")
+  add_custom_target(viewer ALL DEPENDS ${VOCALIP_VIEWER_BUILD_DIR}/index.html)
+else()
+  message(WARNING "web/node_modules is missing, so vocalip view has no viewer: run npm ci in web/ and re-run cmake")
+endif()
+install(DIRECTORY ${VOCALIP_VIEWER_BUILD_DIR}/ DESTINATION share/vocalip/web OPTIONAL)
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)

@@ -24,6 +24,7 @@ Run add_capture_command(CLI::App& app);
 Run add_train_command(CLI::App& app);
 Run add_model_command(CLI::App& app);
 Run add_render_command(CLI::App& app);
+Run add_view_command(CLI::App& app);
 
 // What an utterance is given as: audio with its text, text alone, or labels (with or without audio).
 struct UtteranceInput {
