@@ -2,7 +2,10 @@
 
 #include <pocketsphinx.h>
 #include <sphinxbase/bitvec.h>
+#include <sphinxbase/feat.h>
+#include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/cmd_ln.h>
+#include <sphinxbase/cmn.h>
 #include <sphinxbase/err.h>
 #include <sphinxbase/logmath.h>
 
@@ -11,6 +14,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -30,6 +34,7 @@ int acmod_end_utt(acmod_t* acmod);
 int acmod_set_grow(acmod_t* acmod, int grow_feat);
 int acmod_process_raw(acmod_t* acmod, int16 const** inout_raw, size_t* inout_n_samps, int full_utt);
 int16 const* acmod_score(acmod_t* acmod, int* inout_frame_idx);
+int acmod_process_feat(acmod_t* acmod, mfcc_t** feat);
 int acmod_advance(acmod_t* acmod);
 void acmod_clear_active(acmod_t* acmod);
 }
@@ -135,11 +140,27 @@ struct AcmodLayout {
 
 }  // namespace
 
+// Feature frames one live call of feat_s2mfc2feat_live may return: one cepstrum in, at most the delta window more out.
+constexpr int kLiveFeatureFrames = 16;
+
+// Live cepstral mean: the model's prior mean (-cmninit) counts as CMN_WIN frames, as in PocketSphinx's own
+// live mean, but the mean is updated on every frame (PocketSphinx's moves only every 8 s, too late for one
+// sentence). On held-out GRID sentences a prior of 300 or 1000 frames aligns as well (within 1 %).
+constexpr int kCepstralPriorFrames = CMN_WIN;
+
 struct AcousticModel::Pocketsphinx {
   cmd_ln_t* config = nullptr;
   logmath_t* logmath = nullptr;
   acmod_t* acmod = nullptr;
+  // Live scoring (start_live): one cepstrum at a time from the front end, its feature frames, and whether the
+  // stream has had its first cepstrum (the feature computation's start of utterance).
+  mfcc_t** cepstrum = nullptr;
+  mfcc_t*** features = nullptr;
+  bool live_begun = false;
+  std::vector<mfcc_t> cepstral_mean_prior;  // the model's -cmninit
   ~Pocketsphinx() {
+    if (features) feat_array_free(features);
+    if (cepstrum) ckd_free_2d(cepstrum);
     if (acmod) acmod_free(acmod);
     if (logmath) logmath_free(logmath);
     if (config) cmd_ln_free_r(config);
@@ -348,6 +369,97 @@ int AcousticModel::score(std::span<const float> samples, const std::function<con
     acmod_advance(acmod);
   }
   return scored;
+}
+
+// Live scoring drives PocketSphinx's front end (fe) and feature computation (feat) itself, one 10 ms cepstrum at
+// a time, and hands each feature frame to acmod to score: acmod's own live path (acmod_process_raw) does not
+// say how many frames it has ready, and batches its work by the sizes of the pieces it is given, which the
+// running cepstral mean would then depend on.
+void AcousticModel::start_live() {
+  auto& ps = *pocketsphinx_;
+  const auto* layout = reinterpret_cast<const AcmodLayout*>(ps.acmod);
+  if (layout->config != ps.config) throw Error("internal: this PocketSphinx build cannot score live audio");
+  if (!ps.cepstrum) ps.cepstrum = static_cast<mfcc_t**>(ckd_calloc_2d(1, size_t(fe_get_output_size(layout->fe)), sizeof(mfcc_t)));
+  if (!ps.features) ps.features = feat_array_alloc(layout->fcb, kLiveFeatureFrames);
+  if (ps.cepstral_mean_prior.empty()) {
+    const char* prior = cmd_ln_str_r(ps.config, "-cmninit");
+    for (const char* p = prior ? prior : ""; *p;) {
+      char* end = nullptr;
+      ps.cepstral_mean_prior.push_back(mfcc_t(std::strtod(p, &end)));
+      if (end == p) throw Error("internal: the acoustic model's -cmninit is not a list of numbers");
+      p = *end == ',' ? end + 1 : end;
+    }
+  }
+  cmn_t* cmn = layout->fcb->cmn_struct;
+  if (int(ps.cepstral_mean_prior.size()) != cmn->veclen) throw Error("internal: the acoustic model's -cmninit has the wrong length");
+  for (int i = 0; i < cmn->veclen; ++i) {
+    cmn->cmn_mean[i] = ps.cepstral_mean_prior[size_t(i)];
+    cmn->sum[i] = ps.cepstral_mean_prior[size_t(i)] * kCepstralPriorFrames;
+  }
+  cmn->nframe = kCepstralPriorFrames;
+  acmod_set_grow(ps.acmod, FALSE);  // frames are scored as they come: a small ring buffer is enough
+  acmod_start_stream(ps.acmod);     // resets the front end's noise estimate, as score() does
+  if (acmod_start_utt(ps.acmod) < 0) throw Error("internal: PocketSphinx could not start an utterance");
+  ps.live_begun = false;
+}
+
+void AcousticModel::score_live_features(int count, const std::function<const std::vector<int>&()>& wanted,
+                                        const std::function<void(const std::int16_t*)>& on_frame) {
+  acmod_t* acmod = pocketsphinx_->acmod;
+  bitvec_t* active = select_senones_ ? reinterpret_cast<const AcmodLayout*>(acmod)->active_senones : nullptr;
+  for (int i = 0; i < count; ++i) {
+    if (acmod_process_feat(acmod, pocketsphinx_->features[i]) != 1) throw Error("internal: PocketSphinx refused a feature frame");
+    const std::vector<int>& senones = wanted();
+    if (active) {
+      acmod_clear_active(acmod);
+      for (int senone : senones) bitvec_set(active, senone);
+    }
+    const int16* scores = acmod_score(acmod, nullptr);
+    if (!scores) throw Error("internal: PocketSphinx could not score a live frame");
+    on_frame(scores);
+    acmod_advance(acmod);
+  }
+}
+
+int AcousticModel::feed_live(std::span<const std::int16_t> samples, const std::function<const std::vector<int>&()>& wanted,
+                             const std::function<void(const std::int16_t*)>& on_frame) {
+  auto& ps = *pocketsphinx_;
+  const auto* layout = reinterpret_cast<const AcmodLayout*>(ps.acmod);
+  const int16* data = samples.data();
+  size_t left = samples.size();
+  int scored = 0;
+  while (left > 0) {
+    int32 cepstra = 1;
+    const size_t before = left;
+    if (fe_process_frames(layout->fe, &data, &left, ps.cepstrum, &cepstra, nullptr) < 0)
+      throw Error("internal: PocketSphinx's front end failed on live audio");
+    if (cepstra == 0) {
+      if (left == before) break;  // the rest waits in the front end for the next samples
+      continue;
+    }
+    int32 consumed = 1;
+    const int frames = feat_s2mfc2feat_live(layout->fcb, ps.cepstrum, &consumed, !ps.live_begun, FALSE, ps.features);
+    cmn_live_update(layout->fcb->cmn_struct);
+    ps.live_begun = true;
+    score_live_features(frames, wanted, on_frame);
+    scored += frames;
+  }
+  return scored;
+}
+
+int AcousticModel::end_live(const std::function<const std::vector<int>&()>& wanted,
+                            const std::function<void(const std::int16_t*)>& on_frame) {
+  auto& ps = *pocketsphinx_;
+  const auto* layout = reinterpret_cast<const AcmodLayout*>(ps.acmod);
+  int32 cepstra = 0;
+  fe_end_utt(layout->fe, ps.cepstrum[0], &cepstra);
+  if (!ps.live_begun && cepstra == 0) return 0;  // too little audio for one frame
+  // Without an earlier cepstrum, this one is the whole utterance: feat computes it in one block.
+  const int frames = feat_s2mfc2feat_live(layout->fcb, ps.cepstrum, &cepstra, !ps.live_begun, TRUE, ps.features);
+  ps.live_begun = true;
+  score_live_features(frames, wanted, on_frame);
+  acmod_end_utt(ps.acmod);
+  return frames;
 }
 
 }  // namespace vocalip::align

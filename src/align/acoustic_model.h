@@ -61,6 +61,19 @@ class AcousticModel {
   int score(std::span<const float> samples, const std::function<const std::vector<int>&()>& wanted,
             const std::function<void(const std::int16_t*)>& on_frame);
 
+  // Live scoring of one stream whose audio arrives in pieces (stream/). The features are those of PocketSphinx's
+  // live decoder: the cepstral mean is a running estimate (there is no whole utterance to average over yet), so
+  // the costs differ somewhat from score()'s on the same audio. start_live() begins a stream (forgetting any
+  // earlier one and what score() saw); feed_live() takes the next samples and scores, as score() does, every
+  // frame they complete: frame i once the audio reaches the end of frame i + 3's analysis window (the delta
+  // features look 3 frames ahead); end_live() scores the frames the end of the audio completes. Returns the
+  // number of frames scored by the call. The frames do not depend on how the samples are split into calls.
+  void start_live();
+  int feed_live(std::span<const std::int16_t> samples, const std::function<const std::vector<int>&()>& wanted,
+                const std::function<void(const std::int16_t*)>& on_frame);
+  int end_live(const std::function<const std::vector<int>&()>& wanted,
+               const std::function<void(const std::int16_t*)>& on_frame);
+
   // Seconds from a frame's start to the centre of its analysis window: the time a frame "means".
   double window_centre_offset() const { return window_centre_offset_; }
 
@@ -68,6 +81,8 @@ class AcousticModel {
   struct Pocketsphinx;
   void start_pocketsphinx(const std::filesystem::path& dir, bool all_senones);
   bool can_select_senones();
+  void score_live_features(int count, const std::function<const std::vector<int>&()>& wanted,
+                           const std::function<void(const std::int16_t*)>& on_frame);
   void read_model_definition(const std::filesystem::path& path);
   void read_transition_matrices(const std::filesystem::path& path);
   int find_phone(int base, int left, int right, WordPosition position) const;

@@ -19,13 +19,6 @@ namespace {
 using align::kFrameSeconds;
 using align::kScoreUnitNats;
 
-// Search settings, in senone score units (kScoreUnitNats each).
-constexpr align::SearchOptions kSearch{
-    .beam = 2000,              // about e^-200: wide enough that the aligned path is never lost on real speech
-    .max_active_nodes = 2000,  // bounds one frame's work (about 650 phones in flight) whatever the input
-    .pause_cost = 0,
-};
-
 // Confidence compares the aligned path with the best context-independent phone state on every this many
 // frames (scoring those states costs time, and a sample of the frames measures the match as well).
 constexpr size_t kReferenceEvery = 4;
@@ -46,7 +39,9 @@ constexpr double kCutSearchFrom = 20;  // seconds into a stretch where the searc
 constexpr double kCutSearchTo = 30;
 constexpr double kQuietWindow = 0.2;  // seconds of lowest energy that a cut is centred in
 
-std::filesystem::path model_directory(const AlignerOptions& options) {
+}  // namespace
+
+std::filesystem::path acoustic_model_directory(const AlignerOptions& options) {
   std::filesystem::path dir = options.model_dir;
   if (dir.empty()) {
     const char* env = std::getenv("VOCALIP_POCKETSPHINX_MODEL");
@@ -56,6 +51,8 @@ std::filesystem::path model_directory(const AlignerOptions& options) {
   if (!std::filesystem::exists(dir / "mdef") && std::filesystem::exists(dir / "en-us" / "mdef")) dir /= "en-us";
   return dir;
 }
+
+namespace {
 
 // Start samples of the stretches the audio is scored in (each a multiple of the frame shift, so frames
 // keep one 10 ms grid across stretches).
@@ -129,7 +126,7 @@ Timeline timeline_of_path(const align::SearchResult& best, const align::Alignmen
 
 struct Aligner::Impl {
   align::AcousticModel model;
-  explicit Impl(const AlignerOptions& options) : model(model_directory(options)) {}
+  explicit Impl(const AlignerOptions& options) : model(acoustic_model_directory(options)) {}
 
   Timeline align(const Audio& input, const Transcript& transcript, const Progress& progress);
 };
@@ -149,7 +146,7 @@ Timeline Aligner::Impl::align(const Audio& input, const Transcript& transcript, 
   if (input.sample_rate != kAlignSampleRate) resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
   const Audio& audio = input.sample_rate == kAlignSampleRate ? input : resampled;
   const align::AlignmentGraph graph = align::build_alignment_graph(transcript, model);
-  align::ViterbiSearch search(graph, kSearch);
+  align::ViterbiSearch search(graph, align::kAlignmentSearch);
 
   const std::span<const float> samples(audio.samples);
   const std::vector<size_t> starts = stretch_starts(samples);

@@ -30,6 +30,9 @@ struct AlignerOptions {
   std::filesystem::path model_dir;
 };
 
+// The acoustic model folder the options name (resolving the default and the package folder); not checked.
+std::filesystem::path acoustic_model_directory(const AlignerOptions& options);
+
 // Called with the share of the audio done, in [0, 1].
 using Progress = std::function<void(double)>;
 

@@ -14,14 +14,15 @@ ViterbiSearch::ViterbiSearch(const AlignmentGraph& graph, const SearchOptions& o
 
 // The nodes the next frame may reach: the start nodes at first, then those alive and their successors.
 ViterbiSearch::FrameBand ViterbiSearch::next_band() const {
-  if (bands_.empty()) {
+  if (frames() == 0) {
     const auto [first, last] = std::minmax_element(graph_.start_nodes.begin(), graph_.start_nodes.end());
     return {*first, *last, 0};
   }
-  if (last_active_ < first_active_) return {0, -1, backpointers_.size()};  // every path has died
+  const size_t offset = kept_offset_ + backpointers_.size();
+  if (last_active_ < first_active_) return {0, -1, offset};  // every path has died
   int last = last_active_;
   for (int n = first_active_; n <= last_active_; ++n) last = std::max(last, graph_.furthest_successor[size_t(n)]);
-  return {first_active_, last, backpointers_.size()};
+  return {first_active_, last, offset};
 }
 
 const std::vector<int>& ViterbiSearch::wanted_senones() {
@@ -34,7 +35,7 @@ const std::vector<int>& ViterbiSearch::wanted_senones() {
 
 void ViterbiSearch::step(const std::int16_t* senone_costs, std::optional<float> reference) {
   if (reference) ++reference_frames_;
-  if (bands_.empty())
+  if (frames() == 0)
     start_frame(senone_costs, reference);
   else
     continue_frame(senone_costs, reference);
@@ -76,12 +77,12 @@ void ViterbiSearch::continue_frame(const std::int16_t* senone_costs, std::option
     bands_.push_back(band);
     return;
   }
-  backpointers_.resize(band.offset + size_t(band.last_node - band.first_node + 1) * 3);
+  backpointers_.resize(band.offset - kept_offset_ + size_t(band.last_node - band.first_node + 1) * 3);
 
   for (int n = band.first_node; n <= band.last_node; ++n) {
     const GraphNode& node = graph_.nodes[size_t(n)];
     const size_t s = size_t(n) * 3;
-    std::uint8_t* back = &backpointers_[band.offset + size_t(n - band.first_node) * 3];
+    std::uint8_t* back = &backpointers_[band.offset - kept_offset_ + size_t(n - band.first_node) * 3];
     // State 0: stay, or enter from a predecessor.
     std::uint8_t from = kStay;
     float cost = previous_[s] < kInactive ? previous_[s] + node.hmm.stay_cost[0] : kInactive;
@@ -151,13 +152,31 @@ void ViterbiSearch::prune() {
 }
 
 std::uint8_t ViterbiSearch::backpointer(int frame, int node, int state) const {
-  const FrameBand& band = bands_[size_t(frame)];
-  return backpointers_[band.offset + size_t(node - band.first_node) * 3 + size_t(state)];
+  const FrameBand& band = bands_[size_t(frame - first_kept_frame_)];
+  return backpointers_[band.offset - kept_offset_ + size_t(node - band.first_node) * 3 + size_t(state)];
+}
+
+bool ViterbiSearch::trace_back(int node, int state, int first_frame, std::vector<int>& node_of_frame) const {
+  const int last = frames() - 1;
+  node_of_frame.assign(size_t(last - first_frame + 1), 0);
+  for (int frame = last; frame >= first_frame; --frame) {
+    node_of_frame[size_t(frame - first_frame)] = node;
+    const std::uint8_t back = backpointer(frame, node, state);
+    if (state > 0) {
+      if (back == kAdvance) --state;
+    } else if (back == kStart) {
+      if (frame != 0) return false;  // cannot happen: starts are only recorded in the first frame
+    } else if (back != kStay) {
+      node = graph_.nodes[size_t(node)].predecessors[size_t(back - 1)];
+      state = 2;
+    }
+  }
+  return true;
 }
 
 SearchResult ViterbiSearch::best_path() const {
   SearchResult result;
-  if (bands_.empty()) return result;
+  if (frames() == 0) return result;
   int best_node = -1;
   float best_cost = kInactive;
   for (int node : graph_.final_nodes) {
@@ -168,31 +187,43 @@ SearchResult ViterbiSearch::best_path() const {
   }
   if (best_node < 0) return result;
 
-  const int frames = int(bands_.size());
-  std::vector<int> node_of_frame(static_cast<size_t>(frames));
-  int node = best_node, state = 2;
-  for (int frame = frames - 1; frame >= 0; --frame) {
-    node_of_frame[size_t(frame)] = node;
-    const std::uint8_t back = backpointer(frame, node, state);
-    if (state > 0) {
-      if (back == kAdvance) --state;
-    } else if (back == kStart) {
-      if (frame != 0) return result;  // cannot happen: starts are only recorded in the first frame
-    } else if (back != kStay) {
-      node = graph_.nodes[size_t(node)].predecessors[size_t(back - 1)];
-      state = 2;
-    }
-  }
-  for (int frame = 0; frame < frames; ++frame) {
-    if (result.path.empty() || result.path.back().node != node_of_frame[size_t(frame)])
-      result.path.push_back({node_of_frame[size_t(frame)], frame, frame + 1});
+  std::vector<int> node_of_frame;
+  if (!trace_back(best_node, 2, first_kept_frame_, node_of_frame)) return result;
+  for (size_t i = 0; i < node_of_frame.size(); ++i) {
+    const int frame = first_kept_frame_ + int(i);
+    if (result.path.empty() || result.path.back().node != node_of_frame[i])
+      result.path.push_back({node_of_frame[i], frame, frame + 1});
     else
       result.path.back().end_frame = frame + 1;
   }
   result.excess_cost = previous_excess_[size_t(best_node) * 3 + 2];
   result.reference_frames = reference_frames_;
-  result.frames = frames;
+  result.frames = frames();
   return result;
+}
+
+std::vector<int> ViterbiSearch::best_partial_nodes(int first_frame) const {
+  std::vector<int> node_of_frame;
+  if (frames() == 0 || last_active_ < first_active_ || first_frame >= frames()) return node_of_frame;
+  int best_node = -1, best_state = 0;
+  float best_cost = kInactive;
+  for (int n = first_active_; n <= last_active_; ++n)
+    for (int k = 0; k < 3; ++k)
+      if (previous_[size_t(n) * 3 + size_t(k)] < best_cost) best_cost = previous_[size_t(n) * 3 + size_t(k)], best_node = n, best_state = k;
+  if (best_node < 0 || !trace_back(best_node, best_state, std::max(first_frame, first_kept_frame_), node_of_frame))
+    node_of_frame.clear();
+  return node_of_frame;
+}
+
+void ViterbiSearch::forget_before(int frame) {
+  constexpr int kForgetInBatchesOf = 1000;  // frames
+  const int drop = std::min(frame, frames() - 1) - first_kept_frame_;
+  if (drop < kForgetInBatchesOf) return;
+  const size_t new_offset = bands_[size_t(drop)].offset;
+  backpointers_.erase(backpointers_.begin(), backpointers_.begin() + long(new_offset - kept_offset_));
+  bands_.erase(bands_.begin(), bands_.begin() + drop);
+  kept_offset_ = new_offset;
+  first_kept_frame_ += drop;
 }
 
 }  // namespace vocalip::align

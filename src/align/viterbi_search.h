@@ -16,6 +16,13 @@ struct SearchOptions {
   float pause_cost = 0;      // added when a path enters an optional pause between words
 };
 
+// The aligners' settings, in senone score units (kScoreUnitNats each).
+inline constexpr SearchOptions kAlignmentSearch{
+    .beam = 2000,              // about e^-200: wide enough that the aligned path is never lost on real speech
+    .max_active_nodes = 2000,  // bounds one frame's work (about 650 phones in flight) whatever the input
+    .pause_cost = 0,
+};
+
 struct NodeSpan {
   int node;
   int first_frame;
@@ -47,6 +54,18 @@ class ViterbiSearch {
   // (the audio is too short for the transcript, or the beam lost every path that could finish).
   SearchResult best_path() const;
 
+  // Frames stepped so far.
+  int frames() const { return first_kept_frame_ + int(bands_.size()); }
+
+  // For a fixed-lag decision on a live stream: the node of each frame from first_frame to the last one, on the
+  // best path to any state of the last frame (not only final ones). Empty if every path has died.
+  std::vector<int> best_partial_nodes(int first_frame) const;
+
+  // A live stream's search will never trace back before `frame`: drops what it kept for the frames before it
+  // (in batches, so the cost is constant per frame), keeping memory bounded however long the stream runs.
+  // best_path() and best_partial_nodes() then reach back only to frames from there on.
+  void forget_before(int frame);
+
  private:
   static constexpr float kInactive = 3.0e38f;
   static constexpr std::uint8_t kStay = 0, kAdvance = 1, kStart = 255;
@@ -63,14 +82,19 @@ class ViterbiSearch {
   void prune();
   float entry_cost(int node, std::uint8_t& from) const;
   std::uint8_t backpointer(int frame, int node, int state) const;
+  // The node of each frame from first_frame to the last, tracing back from (node, state) at the last frame;
+  // false if the trace breaks (cannot happen with consistent backpointers).
+  bool trace_back(int node, int state, int first_frame, std::vector<int>& node_of_frame) const;
 
   const AlignmentGraph& graph_;
   SearchOptions options_;
   std::vector<float> previous_, current_;                     // path cost per state (3 per node)
   std::vector<float> previous_excess_, current_excess_;      // summed acoustic cost above the references
   int first_active_ = 0, last_active_ = -1;                  // nodes alive after the last frame
-  std::vector<FrameBand> bands_;
-  std::vector<std::uint8_t> backpointers_;
+  std::vector<FrameBand> bands_;              // of the frames from first_kept_frame_ on
+  std::vector<std::uint8_t> backpointers_;   // from FrameBand::offset kept_offset_ on
+  int first_kept_frame_ = 0;
+  size_t kept_offset_ = 0;
   std::vector<int> wanted_;
   int reference_frames_ = 0;
 };

@@ -1,0 +1,65 @@
+#pragma once
+// Forced alignment of a live stream: audio arriving in pieces + its known transcript -> the phones so far.
+//
+// How: PocketSphinx scores each 10 ms frame as soon as its audio is in (AcousticModel::feed_live: running
+// cepstral mean, as its live decoder), and the same graph as Aligner's (context-dependent phones, optional
+// pauses) is searched frame-synchronously by the same beam Viterbi. The best partial path at the newest frame
+// gives the phones up to now; commit() fixes the frames up to a time by that path (a fixed-lag decision: the
+// caller commits what lies far enough behind the newest frame), and they never change again. Where a later
+// best path disagrees with what is committed, it is read as still being in the last committed phone, so the
+// committed timeline only ever grows and stays in transcript order.
+//
+// Cost per frame is the search's band (bounded as Aligner's); a commit traces back only over the frames not
+// yet committed, and the search forgets the committed frames, so memory does not grow with the stream's
+// length beyond the committed phones themselves.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "align/aligner.h"
+#include "core/timeline.h"
+#include "text/transcript.h"
+
+namespace vocalip {
+
+struct StreamPhones {
+  // Contiguous from the start of the committed phone containing the asked-for time to scored_until: the
+  // committed phones (up to committed_until), then the best path's (provisional: more audio may change them).
+  // The last one is cut at scored_until, where the audio scored so far ends.
+  std::vector<PhoneSegment> segments;
+  double committed_until = 0;
+  double scored_until = 0;
+  // The transcript's phones after the last one on the path, in order, with their words (times 0): what is
+  // still to be said.
+  std::vector<PhoneSegment> upcoming;
+};
+
+class StreamingAligner {
+ public:
+  // Loads the acoustic model (~0.1 s). Throws Error as Aligner does for a transcript without phones.
+  explicit StreamingAligner(const Transcript& transcript, const AlignerOptions& options = {});
+  ~StreamingAligner();
+  StreamingAligner(StreamingAligner&&) noexcept;
+  StreamingAligner& operator=(StreamingAligner&&) noexcept;
+
+  // The next samples (16 kHz mono); scores and searches every frame they complete.
+  void push(std::span<const std::int16_t> samples);
+  // The audio has ended: scores the last frames and commits everything, by the best complete path where
+  // one survives (the transcript said to its end), else by the best partial one.
+  void finish();
+
+  // Seconds: where the audio that the scored frames cover ends (frame boundaries are halfway between
+  // analysis-window centres, as Aligner's).
+  double scored_until() const;
+  // Fixes the phones up to time t (clamped to scored_until()).
+  void commit(double t);
+  // The phones from the committed one containing time `since` on, as described at StreamPhones.
+  StreamPhones phones(double since) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vocalip

@@ -1,0 +1,226 @@
+#include "stream/streaming_lip_sync.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "phones/phone_set.h"
+
+namespace vocalip {
+namespace {
+
+// The acoustic front end is fed in blocks of one frame shift, aligned to the start of the stream, whatever
+// pieces the audio comes in; each frame out is decided after a whole number of blocks.
+constexpr size_t kBlock = kAlignSampleRate / 100;
+
+// The provisional end of the timeline: the phone being spoken is given at least its nominal length, and (unless
+// it is a pause, which may last) the transcript's next phones follow at theirs, up to this far past the newest
+// scored audio (a unit reaches
+// about that far: enough for the frames decided now to see what comes next).
+constexpr double kPredictSeconds = 0.3;
+constexpr double kNominalVowelSeconds = 0.12;  // about the mean vowel of read English (GRID, ARCTIC)
+constexpr double kNominalConsonantSeconds = 0.07;
+
+double nominal_seconds(Language language, const std::string& phone) {
+  if (phone == kPause) return kPredictSeconds;
+  return phone_set(language).at(phone).kind == PhoneKind::Vowel ? kNominalVowelSeconds : kNominalConsonantSeconds;
+}
+
+bool has_vowel(const Timeline& timeline) {
+  const PhoneSet& phones = phone_set(timeline.language);
+  return std::any_of(timeline.segments.begin(), timeline.segments.end(), [&](const PhoneSegment& s) {
+    return s.phone != kPause && phones.at(s.phone).kind == PhoneKind::Vowel;
+  });
+}
+
+void check(const StreamOptions& options) {
+  auto fail = [](const std::string& what) { throw Error(what); };
+  if (!(options.lookahead >= 0 && options.lookahead <= kMaxLookahead)) {
+    std::ostringstream m;
+    m << "look-ahead " << options.lookahead << " s is out of range; give 0 to " << kMaxLookahead << " s";
+    fail(m.str());
+  }
+  if (!(options.history > 0 && options.history <= 60)) fail("stream history must be more than 0 and at most 60 s");
+  if (!(options.seam_seconds > 0 && options.seam_seconds <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
+  if (!(options.synthesis.fps >= kMinFps && options.synthesis.fps <= kMaxFps)) {
+    std::ostringstream m;
+    m << "frame rate " << options.synthesis.fps << " is out of range; give an fps from " << kMinFps << " to " << kMaxFps;
+    fail(m.str());
+  }
+}
+
+}  // namespace
+
+struct StreamingLipSync::Impl {
+  const UnitModel& model;
+  Language language;
+  StreamOptions options;
+  StreamingAligner aligner;
+  std::vector<std::string> targets;
+  std::vector<std::int16_t> block;  // the samples of the block not yet complete
+  size_t blocks = 0;                // complete blocks fed to the aligner
+  size_t next_frame = 0;            // the first frame not out yet
+  std::vector<double> last_weights;
+  LipSample last_lip;
+  bool finished = false;
+
+  Impl(const UnitModel& m, const Transcript& transcript, const StreamOptions& o)
+      : model(m), language(transcript.language), options(o), aligner((check(o), transcript), o.aligner) {
+    for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
+    for (const BlendTarget& t : options.synthesis.extra_targets) targets.push_back(t.name);
+    block.reserve(kBlock);
+  }
+
+  size_t received() const { return blocks * kBlock + block.size(); }
+  double frame_time(size_t k) const { return double(k) / options.synthesis.fps; }
+  // The sample count at which frame k is final.
+  size_t decision_sample(size_t k) const {
+    return size_t(std::ceil((frame_time(k) + options.lookahead) * kAlignSampleRate - 1e-6));
+  }
+
+  // The window's timeline, from a frame boundary at or before `since` (frame first_frame there), or empty.
+  Timeline window(double since, double end_of_audio, size_t& first_frame) const {
+    StreamPhones phones = aligner.phones(since);
+    Timeline timeline;
+    timeline.language = language;
+    auto& segments = phones.segments;
+    if (segments.empty()) return timeline;
+    if (finished) {
+      segments.back().end = std::max(end_of_audio, segments.back().start + 1e-3);
+    } else {
+      PhoneSegment& open = segments.back();
+      const bool in_speech = open.phone != kPause;  // a pause may last: what follows it is not predicted
+      open.end = std::max(open.end, open.start + nominal_seconds(language, open.phone));
+      const double horizon = phones.scored_until + kPredictSeconds;
+      for (const PhoneSegment& next : phones.upcoming) {
+        if (!in_speech || segments.back().end >= horizon) break;
+        const double start = segments.back().end;
+        segments.push_back({start, start + nominal_seconds(language, next.phone), next.phone, next.word});
+      }
+      if (segments.back().end < horizon) {
+        if (segments.back().phone == kPause)
+          segments.back().end = horizon;
+        else
+          segments.push_back({segments.back().end, horizon, kPause, ""});
+      }
+    }
+    first_frame = size_t(std::floor(segments.front().start * options.synthesis.fps + 1e-9));
+    const double shift = frame_time(first_frame);
+    for (PhoneSegment& s : segments) s.start -= shift, s.end -= shift;
+    segments.front().start = 0;
+    timeline.segments = std::move(segments);
+    return timeline;
+  }
+
+  // Frames [from, to) decided now.
+  void emit(size_t from, size_t to, double end_of_audio, std::vector<StreamFrame>& out) {
+    if (from >= to) return;
+    const double fps = options.synthesis.fps;
+    size_t first_frame = 0;
+    const Timeline timeline = window(std::max(0.0, frame_time(from) - options.history), end_of_audio, first_frame);
+    SynthesisOptions synthesis = options.synthesis;
+    std::vector<std::vector<double>> weights(targets.size());
+    std::vector<LipSample> lip;
+    if (!timeline.segments.empty() && has_vowel(timeline)) {
+      SynthesisResult result = synthesize(timeline, model, synthesis);
+      weights = std::move(result.weights.weights);
+      lip = std::move(result.lip.samples);
+    }
+    // The window's value at global frame k (a window without speech, or frames beyond its end: neutral).
+    auto weight_at = [&](size_t n, size_t k) {
+      const size_t i = k - first_frame;
+      return k >= first_frame && i < weights[n].size() ? weights[n][i] : 0.0;
+    };
+    auto lip_at = [&](size_t k) {
+      const size_t i = k - first_frame;
+      return k >= first_frame && i < lip.size() ? lip[i] : LipSample{};
+    };
+    const double decay = std::exp(-1 / (fps * options.seam_seconds));
+    std::vector<double> weight_offset(targets.size(), 0.0);
+    LipSample lip_offset;
+    if (from > 0) {
+      for (size_t n = 0; n < targets.size(); ++n) weight_offset[n] = last_weights[n] - weight_at(n, from - 1);
+      const LipSample previous = lip_at(from - 1);
+      lip_offset = {last_lip.width - previous.width, last_lip.height - previous.height};
+    }
+    double fade = 1;
+    for (size_t k = from; k < to; ++k) {
+      fade *= decay;
+      StreamFrame frame{k, frame_time(k), std::vector<double>(targets.size()), {}};
+      for (size_t n = 0; n < targets.size(); ++n)
+        frame.weights[n] = std::clamp(weight_at(n, k) + fade * weight_offset[n], 0.0, 1.0);
+      const LipSample l = lip_at(k);
+      frame.lip = {l.width + fade * lip_offset.width, l.height + fade * lip_offset.height};
+      last_weights = frame.weights;
+      last_lip = frame.lip;
+      out.push_back(std::move(frame));
+    }
+    next_frame = to;
+  }
+
+  std::vector<StreamFrame> push(std::span<const std::int16_t> samples) {
+    if (finished) throw Error("audio pushed into a stream after finish()");
+    std::vector<StreamFrame> out;
+    size_t used = 0;
+    for (;;) {
+      const size_t take = std::min(kBlock - block.size(), samples.size() - used);
+      const size_t arrived_blocks = blocks;
+      block.insert(block.end(), samples.begin() + long(used), samples.begin() + long(used + take));
+      used += take;
+      // Frames whose decision point lies in the current block are decided with the state after the blocks
+      // before it, as soon as the audio up to that point has arrived (every sample of this push has).
+      {
+        const size_t available = arrived_blocks * kBlock + block.size() + (samples.size() - used);
+        const size_t block_end = (arrived_blocks + 1) * kBlock;
+        size_t to = next_frame;
+        while (decision_sample(to) <= available && decision_sample(to) < block_end) ++to;
+        if (to > next_frame) {
+          aligner.commit(frame_time(to - 1));
+          emit(next_frame, to, 0, out);
+        }
+      }
+      if (block.size() < kBlock) break;
+      aligner.push(block);
+      block.clear();
+      ++blocks;
+    }
+    return out;
+  }
+
+  std::vector<StreamFrame> finish() {
+    if (finished) throw Error("finish() called twice on a stream");
+    if (received() == 0) throw Error("no audio arrived: the stream is empty");
+    std::vector<StreamFrame> out;
+    if (!block.empty()) aligner.push(block);
+    aligner.finish();
+    finished = true;
+    const double duration = double(received()) / kAlignSampleRate;
+    const size_t frames = size_t(std::floor(duration * options.synthesis.fps + 1e-9)) + 1;
+    emit(next_frame, frames, duration, out);
+    return out;
+  }
+};
+
+StreamingLipSync::StreamingLipSync(const UnitModel& model, const Transcript& transcript, const StreamOptions& options)
+    : impl_(std::make_unique<Impl>(model, transcript, options)) {}
+StreamingLipSync::~StreamingLipSync() = default;
+StreamingLipSync::StreamingLipSync(StreamingLipSync&&) noexcept = default;
+StreamingLipSync& StreamingLipSync::operator=(StreamingLipSync&&) noexcept = default;
+
+const std::vector<std::string>& StreamingLipSync::targets() const { return impl_->targets; }
+
+std::vector<StreamFrame> StreamingLipSync::push(std::span<const std::int16_t> samples) { return impl_->push(samples); }
+
+std::vector<StreamFrame> StreamingLipSync::push(std::span<const float> samples) {
+  std::vector<std::int16_t> pcm(samples.size());
+  std::transform(samples.begin(), samples.end(), pcm.begin(),
+                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  return impl_->push(pcm);
+}
+
+std::vector<StreamFrame> StreamingLipSync::finish() { return impl_->finish(); }
+
+double StreamingLipSync::received_seconds() const { return double(impl_->received()) / kAlignSampleRate; }
+
+}  // namespace vocalip

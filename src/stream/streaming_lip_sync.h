@@ -1,0 +1,76 @@
+#pragma once
+// Streaming lip sync for live avatars: audio arriving in pieces (16 kHz mono) + its transcript -> the weight
+// frames of the rig's mouth shapes, each final when it is handed out, with a bounded look-ahead.
+//
+// Frame k (at t = k / fps) is handed out as soon as the audio up to t + lookahead has arrived, computed from
+// what was known at that moment only: so the frames do not depend on how the audio is cut into pieces.
+//  - Phones: incremental forced alignment (align/streaming_aligner.h). When frame k is decided, the phones up
+//    to t are committed (fixed-lag decision: the search has seen about lookahead - 0.05 s of audio past t, the
+//    rest of the look-ahead being the acoustic front end's own delay); what lies beyond t is provisional: the
+//    best path's phones to the newest scored frame, then the transcript's next phones at nominal durations.
+//  - Synthesis: synthesize() (the offline stage, unchanged) on a window of that timeline: the committed phones
+//    of the last `history` seconds before t, the provisional ones after it. Its frames at t are handed out,
+//    blended into what was handed out before (the difference to the last frame out decays with time constant
+//    seam_seconds), so the output has no jump where one window's result meets the next.
+// Cost per frame out is bounded whatever the stream's length: one synthesis of about history + 0.5 s of
+// timeline (at 30 fps one a frame; frames decided at one moment share one), plus the acoustic scoring and
+// search of the audio (as the offline aligner's, per 10 ms frame). Memory is bounded too (the committed
+// phones aside: a few bytes each).
+//
+// One object per stream; the unit model is shared and const (many streams may share one). No global state.
+// Without a transcript there is no stream: phone recognition is not implemented (see README, Streaming).
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "align/aligner.h"
+#include "align/streaming_aligner.h"
+#include "model/unit_model.h"
+#include "synth/synthesize.h"
+#include "text/transcript.h"
+
+namespace vocalip {
+
+inline constexpr double kMaxLookahead = 2;  // s
+
+struct StreamOptions {
+  double lookahead = 0.15;  // s, 0 .. kMaxLookahead: frame at t out once the audio to t + lookahead is in
+  double history = 2;       // s of committed phones before the frame that each synthesis window holds
+  double seam_seconds = 0.05;  // s: how fast a new window's result takes over from the frames already out
+  SynthesisOptions synthesis;  // fps, rig targets and the synthesis stage's own options
+  AlignerOptions aligner;
+};
+
+struct StreamFrame {
+  size_t index = 0;             // frame k: at k / fps
+  double time = 0;              // seconds
+  std::vector<double> weights;  // in [0, 1], one per target, in targets() order (as synthesize()'s WeightTrack)
+  LipSample lip;                // the estimated lip motion at the frame (model units, as SynthesisResult::lip)
+};
+
+class StreamingLipSync {
+ public:
+  // Throws Error for options out of range, a transcript without phones, and what synthesize() rejects.
+  StreamingLipSync(const UnitModel& model, const Transcript& transcript, const StreamOptions& options = {});
+  ~StreamingLipSync();
+  StreamingLipSync(StreamingLipSync&&) noexcept;
+  StreamingLipSync& operator=(StreamingLipSync&&) noexcept;
+
+  const std::vector<std::string>& targets() const;
+
+  // The next samples, of any count (16 kHz mono; float in [-1, 1]); returns the frames that became final.
+  std::vector<StreamFrame> push(std::span<const std::int16_t> samples);
+  std::vector<StreamFrame> push(std::span<const float> samples);
+  // The audio has ended: the rest of the frames, through the last one at or before the end, as synthesize()
+  // counts them (floor(duration * fps) + 1 in all). Throws Error if no audio came at all. Call once.
+  std::vector<StreamFrame> finish();
+
+  double received_seconds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vocalip

@@ -1,0 +1,179 @@
+#include "stream/streaming_lip_sync.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "audio/audio.h"
+#include "core/error.h"
+#include "model/default_model.h"
+#include "model/grid_corpus.h"
+#include "phones/phone_set.h"
+#include "synth/synthesize.h"
+#include "test_support.h"
+
+namespace vocalip {
+namespace {
+
+using testing::shared_data;
+
+struct Utterance {
+  std::vector<std::int16_t> pcm;
+  Transcript transcript;
+  double duration = 0;
+};
+
+std::vector<std::int16_t> to_pcm(const std::vector<float>& samples) {
+  std::vector<std::int16_t> pcm(samples.size());
+  std::transform(samples.begin(), samples.end(), pcm.begin(),
+                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  return pcm;
+}
+
+// A held-out GRID s1 sentence (validation split: never trained on).
+Utterance grid_held_out(size_t which) {
+  const auto grid = shared_data() / "grid";
+  const std::vector<GridUtteranceId> ids = grid_utterances(grid, GridSplit::ValidationSentences);
+  const GridUtteranceId& id = ids.at(which);
+  const Audio audio = load_audio(grid / id.speaker / "audio" / (id.id + ".flac"));
+  return {to_pcm(audio.samples), grid_transcript(id.transcript), audio.duration()};
+}
+
+std::vector<StreamFrame> stream(const Utterance& u, size_t chunk, const StreamOptions& options = {}) {
+  StreamingLipSync sync(default_model(), u.transcript, options);
+  std::vector<StreamFrame> frames;
+  for (size_t i = 0; i < u.pcm.size(); i += chunk) {
+    auto out = sync.push(std::span(u.pcm).subspan(i, std::min(chunk, u.pcm.size() - i)));
+    frames.insert(frames.end(), out.begin(), out.end());
+  }
+  auto out = sync.finish();
+  frames.insert(frames.end(), out.begin(), out.end());
+  return frames;
+}
+
+Audio as_audio(const std::vector<std::int16_t>& pcm) {
+  Audio audio;
+  audio.samples.resize(pcm.size());
+  for (size_t i = 0; i < pcm.size(); ++i) audio.samples[i] = float(pcm[i]) / 32767;
+  return audio;
+}
+
+// Frames out in pieces of 1 sample, one frame shift, 4096 samples and all at once are the same frames.
+TEST(Stream, FramesDoNotDependOnChunkSize) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  const Utterance u = grid_held_out(1);
+  const std::vector<StreamFrame> whole = stream(u, u.pcm.size());
+  ASSERT_FALSE(whole.empty());
+  for (size_t chunk : {size_t(1), size_t(160), size_t(4096), size_t(333)}) {
+    const std::vector<StreamFrame> frames = stream(u, chunk);
+    ASSERT_EQ(frames.size(), whole.size()) << chunk;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      ASSERT_EQ(frames[k].index, whole[k].index);
+      ASSERT_EQ(frames[k].weights, whole[k].weights) << "chunk " << chunk << " frame " << k;
+      ASSERT_EQ(frames[k].lip, whole[k].lip);
+    }
+  }
+}
+
+// Frame k is out as soon as the audio to k / fps + lookahead is in, never before; finish() gives the rest, as
+// many frames as synthesize() would for the whole audio.
+TEST(Stream, FramesComeOutAfterTheLookaheadAndFinishFlushes) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  const Utterance u = grid_held_out(2);
+  for (double lookahead : {0.0, 0.15, 0.4}) {
+    StreamOptions options;
+    options.lookahead = lookahead;
+    StreamingLipSync sync(default_model(), u.transcript, options);
+    size_t out = 0, pushed = 0;
+    for (size_t chunk = 1; pushed < u.pcm.size(); chunk = chunk * 3 % 997 + 1) {
+      const size_t n = std::min(chunk, u.pcm.size() - pushed);
+      for (const StreamFrame& f : sync.push(std::span(u.pcm).subspan(pushed, n))) ASSERT_EQ(f.index, out++);
+      pushed += n;
+      const double arrived = double(pushed) / kAlignSampleRate;
+      // Every frame with t + lookahead <= arrived is out, and none later than that.
+      const double due = std::floor((arrived - lookahead) * 30 + 1e-9) + 1;
+      ASSERT_EQ(double(out), std::max(0.0, due)) << "after " << pushed << " samples, lookahead " << lookahead;
+    }
+    for (const StreamFrame& f : sync.finish()) ASSERT_EQ(f.index, out++);
+    EXPECT_EQ(out, size_t(std::floor(u.duration * 30 + 1e-9)) + 1);
+  }
+}
+
+// Weights within [0, 1] that move as lips do (no jump where synthesis windows meet), the mouth closed at the
+// p/b/m (of the offline alignment), and close to the offline result of the same audio and text.
+TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  Aligner aligner;
+  std::vector<double> streamed_height, offline_height;
+  size_t bilabials = 0, closed = 0;
+  for (size_t which : {3, 5, 7}) {
+    const Utterance u = grid_held_out(which);
+    const std::vector<StreamFrame> frames = stream(u, 512);
+    const Timeline timeline = aligner.align(as_audio(u.pcm), u.transcript);
+    const SynthesisResult offline = synthesize(timeline, default_model());
+    ASSERT_EQ(frames.size(), offline.weights.frames());
+    WeightTrack track{30, offline.weights.targets, std::vector<std::vector<double>>(offline.targets.size())};
+    double largest_step = 0, offline_step = 0;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      for (size_t n = 0; n < frames[k].weights.size(); ++n) {
+        const double w = frames[k].weights[n];
+        ASSERT_TRUE(w >= 0 && w <= 1) << w;
+        track.weights[n].push_back(w);
+        if (k > 0) {
+          largest_step = std::max(largest_step, std::abs(w - frames[k - 1].weights[n]));
+          offline_step = std::max(offline_step, std::abs(offline.weights.weights[n][k] - offline.weights.weights[n][k - 1]));
+        }
+      }
+    }
+    EXPECT_LT(largest_step, std::max(0.35, offline_step + 0.1)) << "utterance " << which;
+    const LipTrajectory shown = reproduce_lips(track, offline.targets);
+    for (size_t k = 0; k < frames.size(); ++k) {
+      streamed_height.push_back(shown.samples[k].height);
+      offline_height.push_back(offline.reproduction.samples[k].height);
+    }
+    // At the middle of each offline p/b/m segment, the streamed mouth is closed or closing.
+    for (size_t s = 0; s < timeline.segments.size(); ++s) {
+      if (lip_group(timeline, s) != "bilabial") continue;
+      ++bilabials;
+      const PhoneSegment& b = timeline.segments[s];
+      const size_t k = size_t(std::lround((b.start + b.end) / 2 * 30));
+      double lowest = 1e9;
+      for (size_t j = k > 2 ? k - 2 : 0; j <= std::min(k + 2, frames.size() - 1); ++j) lowest = std::min(lowest, shown.samples[j].height);
+      closed += lowest <= 0.15;
+    }
+  }
+  // The stream decides the first phones on little audio (its running cepstral mean has not settled), and may
+  // misplace an utterance's first word; later bilabials close.
+  EXPECT_GE(bilabials, 6u);
+  EXPECT_GE(double(closed), 0.8 * double(bilabials)) << closed << " of " << bilabials;
+  EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.7);
+}
+
+TEST(Stream, RefusesBadOptionsAndMisuse) {
+  const Transcript transcript{Language::English, {{"ba", {"B", "AA"}}}};
+  StreamOptions options;
+  options.lookahead = -0.1;
+  EXPECT_NE(testing::error_of([&] { StreamingLipSync(default_model(), transcript, options); }).find("look-ahead"), std::string::npos);
+  options = {};
+  options.synthesis.fps = 1000;
+  EXPECT_NE(testing::error_of([&] { StreamingLipSync(default_model(), transcript, options); }).find("frame rate"), std::string::npos);
+  EXPECT_NE(testing::error_of([&] { StreamingLipSync(default_model(), Transcript{}, StreamOptions{}); }), "");
+  StreamingLipSync empty(default_model(), transcript);
+  EXPECT_NE(testing::error_of([&] { empty.finish(); }).find("no audio"), std::string::npos);
+  StreamingLipSync sync(default_model(), transcript);
+  const std::vector<float> silence(1600, 0.0f);
+  sync.push(std::span(silence));
+  const auto rest = sync.finish();
+  EXPECT_EQ(rest.size(), 4u);  // 0.1 s at 30 fps: frames 0 .. 3
+  for (const StreamFrame& f : rest)
+    for (double w : f.weights) EXPECT_LE(w, 0.2);
+  EXPECT_NE(testing::error_of([&] { sync.push(std::span(silence)); }).find("after finish"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vocalip
