@@ -16,3 +16,14 @@ foreach(test_source IN LISTS VOCALIP_TESTS)
     VOCALIP_BUILD_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# vocalip view's test talks HTTP to the running command (cpp-httplib, found beside the vocalip target).
+target_link_libraries(view_test PRIVATE PkgConfig::HTTPLIB)
+
+# Browser tests: node scripts driving Debian's Chromium through playwright-core. Exit code 77 (no Chromium or
+# no web/node_modules) is reported as skipped.
+find_program(NODE node)
+if(NODE)
+  add_test(NAME viewer_e2e COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_e2e.mjs $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR})
+  set_tests_properties(viewer_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

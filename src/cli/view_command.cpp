@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -134,17 +135,24 @@ Served given_vrm(const std::string& path) {
 
 // Opens the page in the desktop's browser; a machine without one only gets a note.
 void open_in_browser(const std::string& url) {
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attributes, &none);  // not the stop signals that this process blocks
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
   const char* argv[] = {"xdg-open", url.c_str(), nullptr};
-  if (posix_spawnp(&pid, "xdg-open", nullptr, &attributes, const_cast<char**>(argv), environ) != 0)
+  if (posix_spawnp(&pid, "xdg-open", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
     std::cerr << "vocalip: no xdg-open to start a browser; open the URL yourself\n";
-  posix_spawnattr_destroy(&attributes);
+}
+
+// SIGINT and SIGTERM, in whichever thread they arrive, write a byte to this pipe; run_view waits on it.
+int stop_pipe[2] = {-1, -1};
+
+void request_stop(int) {
+  const char byte = 1;
+  [[maybe_unused]] auto written = write(stop_pipe[1], &byte, 1);
+}
+
+void wait_for_stop() {
+  char byte = 0;
+  while (read(stop_pipe[0], &byte, 1) < 0 && errno == EINTR) {
+  }
 }
 
 int run_view(const ViewOptions& options) {
@@ -174,27 +182,27 @@ int run_view(const ViewOptions& options) {
     query += (query.empty() ? "?" : "&") + name.substr(0, name.find('.')) + "=" + name;
   }
 
-  // SIGINT and SIGTERM are taken by sigwait below, in this thread, for every thread the server starts.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   const char* host = "127.0.0.1";
   const int port = options.port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, options.port) ? options.port : -1);
   if (port < 0)
     throw Error("cannot listen on " + std::string(host) + ":" + std::to_string(options.port) +
                 ": the port is in use or not allowed; choose another with --port, or --port 0 for a free one");
   const std::string url = "http://" + std::string(host) + ":" + std::to_string(port) + "/" + query;
+  // Until now a signal ends the process as usual; from here on it stops the server and returns.
+  if (pipe(stop_pipe) != 0) throw Error("cannot create a pipe to wait for Ctrl-C");
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   std::thread listener([&server] {
     server.listen_after_bind();
-    kill(getpid(), SIGTERM);  // ends the wait below if the server stops by itself
+    request_stop(0);  // ends the wait below if the server stops by itself
   });
   std::cout << url << std::endl;
   if (!options.input.quiet) std::cerr << "vocalip: serving the viewer at " << url << "; Ctrl-C stops\n";
   if (options.open) open_in_browser(url);
-  int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
+  wait_for_stop();
   server.stop();
   listener.join();
   return 0;

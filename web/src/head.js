@@ -89,7 +89,7 @@ export function builtInHead() {
   head.add(part(new THREE.CylinderGeometry(0.32, 0.36, 0.8, 32), 0xf1c7a5, [0, -1.1, -0.1]));  // neck
 
   const mouth = new THREE.Mesh(mouthGeometry(), [
-    new THREE.MeshStandardMaterial({ color: 0x3a0c14, roughness: 0.9 }),
+    new THREE.MeshBasicMaterial({ color: 0x2a080e }),  // unlit: the inside of the mouth is dark
     new THREE.MeshStandardMaterial({ color: 0xc4586a, roughness: 0.5 }),
   ]);
   head.add(mouth);
@@ -105,6 +105,18 @@ export function builtInHead() {
     },
     update() {},
   };
+}
+
+// What the camera shows of a VRM: a model that is only a head whole, else the head above its head bone.
+function headFrame(vrm) {
+  vrm.scene.updateMatrixWorld(true);
+  const box = new THREE.Box3().setFromObject(vrm.scene);
+  const size = box.getSize(new THREE.Vector3());
+  if (size.y < 0.5) return { center: box.getCenter(new THREE.Vector3()), height: size.y * 1.3 };
+  const headBone = vrm.humanoid?.getNormalizedBoneNode('head');
+  const center = headBone ? headBone.getWorldPosition(new THREE.Vector3()) : new THREE.Vector3(0, box.max.y - 0.15, 0);
+  center.y += 0.08;  // a head bone sits at the neck; the face is above it
+  return { center, height: 0.4 };
 }
 
 export async function vrmModel(buffer, name = 'model.vrm') {
@@ -123,14 +135,10 @@ export async function vrmModel(buffer, name = 'model.vrm') {
   if (missing.length === VOWELS.length)
     throw new Error(`${name}: the model has none of the expressions aa ih ou ee oh`);
   VRMUtils.rotateVRM0(vrm);
-  vrm.scene.updateMatrixWorld(true);
-  const headBone = vrm.humanoid?.getNormalizedBoneNode('head');
-  const center = headBone ? headBone.getWorldPosition(new THREE.Vector3()) : new THREE.Vector3(0, 1.4, 0);
-  if (headBone) center.y += 0.06;
   return {
     kind: 'vrm',
     object: vrm.scene,
-    frame: { center, height: 0.45 },
+    frame: headFrame(vrm),
     missing,
     setWeights(weights) {
       for (const v of VOWELS) if (!missing.includes(PRESETS[v])) vrm.expressionManager.setValue(PRESETS[v], weights[v]);

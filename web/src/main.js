@@ -58,20 +58,20 @@ function setAnimation(next) {
 
 const ZERO = Object.fromEntries(VOWELS.map((v) => [v, 0]));
 let lastFrame = performance.now();
+let shown = { time: 0, weights: ZERO, applied: ZERO };  // what the last rendered frame showed
 
 function renderFrame() {
   const now = performance.now();
   const t = currentTime();
-  if (model) {
-    model.setWeights(animation ? animation.weightsAt(t) : ZERO);
-    model.update((now - lastFrame) / 1000);
-  }
+  const weights = animation ? animation.weightsAt(t) : ZERO;
+  model.setWeights(weights);
+  model.update((now - lastFrame) / 1000);
+  shown = { time: t, weights, applied: model.applied() };
   lastFrame = now;
   renderer.render(scene, camera);
   plot.draw(t);
   timeLabel.textContent = `${t.toFixed(2)} s`;
   if (!hasAudio && silentClock.running && animation && t >= animation.duration) pause();
-  return t;
 }
 
 function loop() {
@@ -107,8 +107,8 @@ async function seek(t) {
     silentClock.offset = t;
     silentClock.start = performance.now();
   }
-  const time = renderFrame();
-  return { time, weights: animation ? animation.weightsAt(time) : ZERO, applied: model.applied() };
+  renderFrame();
+  return shown;
 }
 
 async function loadAudio(url) {
@@ -180,15 +180,16 @@ const ready = loadFromUrl().catch((e) => {
   throw e;
 });
 
-// For automation: await ready, then seek(t) -> {time, weights, applied}; weightsAt(t) is the animation's
-// weights, applied() what the model shows now (morph influences or VRM expression values), both {a,i,u,e,o}.
+// For automation: await ready, then seek(t) -> the frame shown at t; shown() is the last rendered frame,
+// {time, weights, applied}: the clock's time, the animation's weights at it and what the model shows
+// (morph influences or VRM expression values), each {a,i,u,e,o}. weightsAt(t): the animation's weights.
 window.vocalipViewer = {
   ready,
   seek,
   play,
   pause,
   weightsAt: (t) => (animation ? animation.weightsAt(t) : ZERO),
-  applied: () => model.applied(),
+  shown: () => shown,
   state: () => ({ time: currentTime(), paused: hasAudio ? audio.paused : !silentClock.running,
     model: model?.kind, duration: animation?.duration ?? 0, hasAudio }),
 };
