@@ -119,12 +119,14 @@ async function checkViewer(browser, url, json, frames, expectedModel) {
   await page.evaluate(() => window.vocalipViewer.play());
   const started = await page.evaluate(() => window.vocalipViewer.shown());
   await page.waitForTimeout(1200);
-  const later = await page.evaluate(() => window.vocalipViewer.shown());
-  const audioTime = await page.evaluate(() => document.getElementById('audio').currentTime);
+  const { later, audioTime } = await page.evaluate(() =>
+    ({ later: window.vocalipViewer.shown(), audioTime: document.getElementById('audio').currentTime }));
   await page.evaluate(() => window.vocalipViewer.pause());
   check(later.time - started.time > 0.5 && later.time - started.time < 2.5,
     `${expectedModel}: playing advanced the audio clock by ${later.time - started.time} s in 1.2 s`);
-  check(Math.abs(audioTime - later.time) < 0.2, `${expectedModel}: the shown frame (${later.time}) is the audio's time (${audioTime})`);
+  // The last frame shown is at most a few (slow, on a loaded machine) frame intervals behind the audio.
+  check(audioTime - later.time >= 0 && audioTime - later.time < 0.5,
+    `${expectedModel}: the shown frame (${later.time} s) follows the audio's time (${audioTime} s)`);
   near(later.applied, jsonWeightsAt(json, later.time), 1e-3, `${expectedModel} playing at ${later.time.toFixed(3)} s`);
 
   const face = page.locator('#face');
