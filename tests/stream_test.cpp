@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <sys/wait.h>
 
 #include "audio/audio.h"
 #include "core/error.h"
@@ -15,6 +18,7 @@
 #include "model/grid_corpus.h"
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
+#include "text/english.h"
 #include "test_support.h"
 
 namespace vocalip {
@@ -173,6 +177,86 @@ TEST(Stream, RefusesBadOptionsAndMisuse) {
   for (const StreamFrame& f : rest)
     for (double w : f.weights) EXPECT_LE(w, 0.2);
   EXPECT_NE(testing::error_of([&] { sync.push(std::span(silence)); }).find("after finish"), std::string::npos);
+}
+
+// Raw s16le bytes of the samples.
+std::string s16le(const std::vector<std::int16_t>& pcm) {
+  std::string bytes(pcm.size() * 2, '\0');
+  for (size_t i = 0; i < pcm.size(); ++i) {
+    bytes[2 * i] = char(std::uint16_t(pcm[i]) & 0xff);
+    bytes[2 * i + 1] = char(std::uint16_t(pcm[i]) >> 8);
+  }
+  return bytes;
+}
+
+testing::CommandResult run_stream_cli(const std::filesystem::path& input, const std::string& args) {
+  testing::TempDir dir;
+  // Through a pipe that passes the audio on in pieces of 1000 bytes, as a live source would.
+  const std::string command = "dd if='" + input.string() + "' bs=1000 status=none | '" VOCALIP_CLI_PATH "' stream " + args +
+                              " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
+  const int status = std::system(command.c_str());
+  testing::CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = testing::read_file(dir / "out");
+  result.err = testing::read_file(dir / "err");
+  return result;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  size_t start = 0;
+  for (size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) lines.push_back(text.substr(start, end - start));
+  return lines;
+}
+
+// `vocalip stream` on CMU ARCTIC a0009 piped in as raw PCM: one JSON line a frame, the library's frames.
+TEST(StreamCli, PipedPcmGivesTheLibrarysFramesAsJsonLinesAndCsv) {
+  VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009.wav");
+  const std::string text = "He turned sharply, and faced Gregson across the table.";
+  const Audio audio = load_audio(shared_data() / "cmu-arctic" / "arctic_a0009.wav");
+  const Utterance u{to_pcm(audio.samples), EnglishFrontEnd().read(text), audio.duration()};
+  const std::vector<StreamFrame> expected = stream(u, 4096);
+  testing::TempDir dir;
+  testing::write_file(dir / "a0009.pcm", s16le(u.pcm));
+  testing::write_file(dir / "a0009.txt", text);
+
+  const auto json = run_stream_cli(dir / "a0009.pcm", "--text-file '" + (dir / "a0009.txt").string() + "'");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const std::vector<std::string> lines = lines_of(json.out);
+  ASSERT_EQ(lines.size(), expected.size());
+  for (size_t k = 0; k < lines.size(); ++k) {
+    char want[256];
+    std::snprintf(want, sizeof want, "{\"t\":%.4f,\"a\":%.4f,\"i\":%.4f,\"u\":%.4f,\"e\":%.4f,\"o\":%.4f,", expected[k].time,
+                  expected[k].weights[0], expected[k].weights[1], expected[k].weights[2], expected[k].weights[3], expected[k].weights[4]);
+    ASSERT_EQ(lines[k].rfind(want, 0), 0u) << lines[k] << " vs " << want;
+  }
+
+  const auto csv = run_stream_cli(dir / "a0009.pcm", "--text '" + text + "' --format csv --fps 60 --lookahead 0.3");
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const std::vector<std::string> rows = lines_of(csv.out);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front(), "time,a,i,u,e,o,width,height");
+  EXPECT_EQ(rows.size() - 1, size_t(std::floor(u.duration * 60 + 1e-9)) + 1);
+}
+
+TEST(StreamCli, BadInputIsOneClearLine) {
+  testing::TempDir dir;
+  testing::write_file(dir / "odd.pcm", std::string(3201, '\0'));
+  testing::write_file(dir / "empty.pcm", "");
+  auto result = run_stream_cli(dir / "odd.pcm", "--text 'hello'");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("odd number of bytes"), std::string::npos) << result.err;
+  result = run_stream_cli(dir / "empty.pcm", "--text 'hello'");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.out, "");
+  EXPECT_NE(result.err.find("no audio on stdin"), std::string::npos) << result.err;
+  result = run_stream_cli(dir / "empty.pcm", "--text 'hello' --lookahead 5");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("look-ahead 5 s is out of range"), std::string::npos) << result.err;
+  result = run_stream_cli(dir / "empty.pcm", "");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("no transcript"), std::string::npos) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
 }
 
 }  // namespace

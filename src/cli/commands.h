@@ -12,6 +12,7 @@
 #include "audio/audio.h"
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "text/transcript.h"
 
 namespace vocalip::cli {
 
@@ -24,6 +25,7 @@ Run add_capture_command(CLI::App& app);
 Run add_train_command(CLI::App& app);
 Run add_model_command(CLI::App& app);
 Run add_render_command(CLI::App& app);
+Run add_stream_command(CLI::App& app);
 Run add_view_command(CLI::App& app);
 
 // What an utterance is given as: audio with its text, text alone, or labels (with or without audio).
@@ -48,6 +50,9 @@ struct Utterance {
 // Shows progress on stderr for long audio and warns when the audio matches the text poorly (unless quiet).
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt);
+
+// The transcript of --text or --text-file in the language of --lang, read by its front end.
+Transcript transcript_of(const UtteranceInput& input);
 
 // The unit model of --model PATH, or the built-in one when PATH is empty.
 class ChosenModel {

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   using namespace vocalip::cli;
   std::vector<Run> commands = {add_align_command(app), add_animate_command(app), add_capture_command(app),
                                add_train_command(app), add_model_command(app),
-                               add_render_command(app), add_batch_command(app), add_view_command(app)};
+                               add_render_command(app), add_batch_command(app), add_view_command(app),
+                               add_stream_command(app)};
   try {
     app.parse(argc, argv);
     for (const auto& run : commands)

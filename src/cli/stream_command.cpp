@@ -1,0 +1,108 @@
+// vocalip stream (--text "..." | --text-file F) [--lang] [--lookahead 0.15] [--fps 30] [--model FILE]
+//                [--format jsonl|csv]
+// Raw 16 kHz mono s16le PCM on stdin, in whatever pieces it arrives; one line per final frame on stdout, flushed
+// at once, e.g. `ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream --text-file line.txt`.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "stream/streaming_lip_sync.h"
+
+namespace vocalip::cli {
+namespace {
+
+struct StreamCommandOptions {
+  UtteranceInput input;
+  double lookahead = 0.15;
+  double fps = 30;
+  std::string model;
+  std::string format = "jsonl";
+};
+
+void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv) {
+  for (const StreamFrame& f : frames) {
+    if (csv) {
+      std::printf("%.4f", f.time);
+      for (double w : f.weights) std::printf(",%.4f", w);
+      std::printf(",%.4f,%.4f\n", f.lip.width, f.lip.height);
+    } else {
+      std::printf("{\"t\":%.4f", f.time);
+      for (size_t n = 0; n < targets.size(); ++n) std::printf(",\"%s\":%.4f", targets[n].c_str(), f.weights[n]);
+      std::printf(",\"width\":%.4f,\"height\":%.4f}\n", f.lip.width, f.lip.height);
+    }
+  }
+  if (!frames.empty() && std::fflush(stdout) != 0) throw Error("cannot write to stdout: " + std::string(std::strerror(errno)));
+}
+
+int run_stream(const StreamCommandOptions& options) {
+  if (isatty(STDIN_FILENO))
+    throw Error("stream reads raw 16 kHz mono 16-bit PCM on stdin; pipe it in, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream ...");
+  const ChosenModel chosen_model(options.model);
+  StreamOptions stream_options;
+  stream_options.lookahead = options.lookahead;
+  stream_options.synthesis.fps = options.fps;
+  StreamingLipSync sync(chosen_model.get(), transcript_of(options.input), stream_options);
+  const bool csv = options.format == "csv";
+  const std::vector<std::string>& targets = sync.targets();
+  if (csv) {
+    std::printf("time");
+    for (const std::string& t : targets) std::printf(",%s", t.c_str());
+    std::printf(",width,height\n");
+    std::fflush(stdout);
+  }
+  std::vector<unsigned char> bytes(8192);
+  std::vector<std::int16_t> samples;
+  bool odd = false;  // a byte of the next sample is waiting for its partner
+  unsigned char held = 0;
+  for (;;) {
+    const ssize_t n = ::read(STDIN_FILENO, bytes.data(), bytes.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error("cannot read stdin: " + std::string(std::strerror(errno)));
+    if (n == 0) break;
+    samples.clear();
+    for (ssize_t i = 0; i < n; ++i) {
+      if (odd)
+        samples.push_back(std::int16_t(std::uint16_t(held) | std::uint16_t(bytes[size_t(i)]) << 8));
+      else
+        held = bytes[size_t(i)];
+      odd = !odd;
+    }
+    write_frames(sync.push(samples), targets, csv);
+  }
+  if (odd)
+    throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
+  if (sync.received_seconds() == 0)
+    throw Error("no audio on stdin; pipe in raw 16 kHz mono s16le PCM, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 -");
+  write_frames(sync.finish(), targets, csv);
+  return 0;
+}
+
+}  // namespace
+
+Run add_stream_command(CLI::App& app) {
+  auto options = std::make_shared<StreamCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "stream", "Live lip sync: raw 16 kHz mono s16le PCM on stdin -> one line of weights per frame on stdout, with a bounded look-ahead");
+  auto* text = command->add_option("--text", options->input.text, "Transcript");
+  auto* text_file = command->add_option("--text-file", options->input.text_file, "Transcript file (UTF-8)");
+  text->excludes(text_file);
+  command->add_option("--lang", options->input.lang, "Language of the text: en, ja or auto (by script)")
+      ->check(CLI::IsMember({"en", "ja", "auto"}));
+  command->add_option("--lookahead", options->lookahead, "Seconds of audio after a frame before it is out (0 to 2)")
+      ->capture_default_str();
+  command->add_option("--fps", options->fps, "Output frame rate (1 to 240)")->capture_default_str();
+  command->add_option("--model", options->model, "Unit model file (default: the built-in model trained on GRID)");
+  command->add_option("--format", options->format, "Output lines: jsonl (one JSON object a frame) or csv")
+      ->check(CLI::IsMember({"jsonl", "csv"}))
+      ->capture_default_str();
+  return [command, options] { return command->parsed() ? run_stream(*options) : -1; };
+}
+
+}  // namespace vocalip::cli
