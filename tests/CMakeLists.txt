@@ -27,3 +27,16 @@ if(NODE)
   add_test(NAME viewer_e2e COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_e2e.mjs $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR})
   set_tests_properties(viewer_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# Independent readers of the glTF exports in headless Chromium (tests/browser/*.mjs, node + playwright-core
+# from web/node_modules); each skips (exit 77) where Chromium or web/node_modules is missing.
+find_program(NODE_PROGRAM node)
+if(NODE_PROGRAM)
+  set(VOCALIP_BROWSER_TEST_INPUTS $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR}/examples/vocalip-head.vrm
+      ${CMAKE_BINARY_DIR}/examples/hello.wav ${CMAKE_SOURCE_DIR}/examples/hello.txt)
+  foreach(browser_test vrma gltf_apply)
+    add_test(NAME browser_${browser_test}
+             COMMAND ${NODE_PROGRAM} ${CMAKE_CURRENT_SOURCE_DIR}/browser/${browser_test}_test.mjs ${VOCALIP_BROWSER_TEST_INPUTS})
+    set_tests_properties(browser_${browser_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()

@@ -3,10 +3,20 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/embedded_data.h"
+#include "core/error.h"
+#include "core/tsv.h"
 #include "export/export_formats.h"
 #include "phones/phone_set.h"
 
 namespace vocalip::export_detail {
+
+std::vector<double> sample_times(double fps, double duration) {
+  std::vector<double> times{0};
+  for (size_t k = 1; double(k) / fps < duration - 1e-9; ++k) times.push_back(double(k) / fps);
+  times.push_back(duration);
+  return times;
+}
 
 double weight_at(const WeightTrack& track, size_t target, double t) {
   const std::vector<double>& weights = track.weights[target];
@@ -34,6 +44,20 @@ std::string target_list(const WeightTrack& track) {
   std::string list;
   for (const std::string& target : track.targets) list += (list.empty() ? "'" : ", '") + target + "'";
   return list;
+}
+
+const std::vector<VrmPreset>& vrm_presets() {
+  static const std::vector<VrmPreset> presets = [] {
+    std::vector<VrmPreset> result;
+    for (const TsvRow& row : parse_tsv(embedded_file("export/vrm_expressions.tsv").value())) {
+      if (row.fields.size() != 3)
+        throw Error("export/vrm_expressions.tsv line " + std::to_string(row.line) +
+                    ": expected target, VRM 1.0 preset and VRM 0.x preset");
+      result.push_back({row.fields[0], row.fields[1], row.fields[2]});
+    }
+    return result;
+  }();
+  return presets;
 }
 
 double rounded(double value, int decimals) {

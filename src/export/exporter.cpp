@@ -28,6 +28,7 @@ constexpr FormatEntry kFormats[] = {
     {ExportFormat::RhubarbTsv, "rhubarb-tsv", ""},
     {ExportFormat::Lab, "lab", ".lab"},
     {ExportFormat::TextGrid, "textgrid", ".TextGrid"},
+    {ExportFormat::Vrma, "vrma", ".vrma"},
 };
 
 std::string lower_case(std::string_view text) {
@@ -49,6 +50,9 @@ std::string supported_extensions() {
   return extensions;
 }
 
+}  // namespace
+
+namespace export_detail {
 void check_animation(const Animation& animation) {
   const WeightTrack& track = animation.weights;
   if (!(std::isfinite(animation.duration) && animation.duration > 0))
@@ -73,8 +77,7 @@ void check_animation(const Animation& animation) {
     if (!std::isfinite(sample.width) || !std::isfinite(sample.height))
       throw Error("the lip trajectory has a value that is not a number");
 }
-
-}  // namespace
+}  // namespace export_detail
 
 ExportFormat export_format_for(const std::filesystem::path& path, std::string_view format_name) {
   if (!format_name.empty()) {
@@ -98,7 +101,7 @@ std::string_view export_format_name(ExportFormat format) {
 
 std::string export_bytes(const Animation& animation, ExportFormat format, const ExportOptions& options) {
   if (!(options.keyframe_tolerance >= 0)) throw Error("the keyframe tolerance must be 0 or more");
-  check_animation(animation);
+  export_detail::check_animation(animation);
   switch (format) {
     case ExportFormat::Json: return export_detail::write_animation_json(animation);
     case ExportFormat::Csv: return export_detail::write_animation_csv(animation);
@@ -108,6 +111,7 @@ std::string export_bytes(const Animation& animation, ExportFormat format, const 
     case ExportFormat::RhubarbTsv: return export_detail::write_rhubarb_tsv(animation);
     case ExportFormat::Lab: return format_labels(animation.timeline, LabelFormat::Lab);
     case ExportFormat::TextGrid: return format_labels(animation.timeline, LabelFormat::TextGrid);
+    case ExportFormat::Vrma: return export_detail::write_vrma(animation, options);
   }
   throw Error("internal: unknown export format");
 }

@@ -23,6 +23,11 @@
 //   the duration. The Meta counts (curves, segments, points) are those Cubism's loader allocates.
 // - rhubarb-json, rhubarb-tsv (by name only: .json is vocalip's own): Rhubarb Lip Sync's mouth cues, so that
 //   tools reading Rhubarb files read these unchanged; see mouth_cues.h.
+// - vrma (.vrma): VRM Animation, a glTF 2.0 binary with the VRMC_vrm_animation extension (specVersion 1.0):
+//   for each vowel target a node bound to its VRM 1.0 expression preset (a i u e o -> aa ih ou ee oh,
+//   data/export/vrm_expressions.tsv), whose translation.x is the weight, animated by a LINEAR sampler from 0 to
+//   the duration at the weights' frame rate with keys reduced as for vmd; a humanoid with only the hips (at
+//   1 m, no tracks). Other targets are not written (VRM has no preset for them).
 // - lab (.lab), textgrid (.TextGrid): the phoneme timeline as label files (labels/labels.h).
 #include <filesystem>
 #include <map>
@@ -33,10 +38,10 @@
 
 namespace vocalip {
 
-enum class ExportFormat { Json, Csv, Vmd, Live2dMotion, RhubarbJson, RhubarbTsv, Lab, TextGrid };
+enum class ExportFormat { Json, Csv, Vmd, Live2dMotion, RhubarbJson, RhubarbTsv, Lab, TextGrid, Vrma };
 
 struct ExportOptions {
-  // Keyframe formats (vmd, live2d) drop keys that linear interpolation of the kept ones reproduces within
+  // Keyframe formats (vmd, live2d, vrma, --apply-to) drop keys that linear interpolation of the kept ones reproduces within
   // this tolerance (weights and parameters are 0..1, so 0.01 is 1 % of the range).
   double keyframe_tolerance = 0.01;
   // vmd: the MMD morph of each target, overriding data/export/mmd_morphs.tsv (a i u e o -> あ い う え お).
@@ -49,7 +54,7 @@ struct ExportOptions {
   std::string sound_file;
 };
 
-// The format named (case-insensitive: json csv vmd live2d rhubarb-json rhubarb-tsv lab textgrid), or, with no
+// The format named (case-insensitive: json csv vmd live2d rhubarb-json rhubarb-tsv lab textgrid vrma), or, with no
 // name, the one the extension of path says. Throws Error listing the supported names or extensions.
 ExportFormat export_format_for(const std::filesystem::path& path, std::string_view format_name = {});
 std::string_view export_format_name(ExportFormat format);

@@ -72,7 +72,7 @@ size_t append_view(Glb& glb, const void* data, size_t bytes) {
 
 Glb parse_glb(std::string_view bytes, const std::string& what) {
   if (!bytes.empty() && (bytes.front() == '{' || bytes.front() == ' ' || bytes.front() == '\n'))
-    throw Error("'" + what + "' is a text glTF (.gltf); give a binary glTF (.glb or .vrm), e.g. exported as GLB");
+    throw Error("'" + what + "' is text (JSON), not a binary glTF; give a .glb or .vrm file (export a .gltf as GLB)");
   if (bytes.size() < kHeaderBytes || u32_at(bytes, 0) != kMagic)
     throw Error("'" + what + "' is not a binary glTF file (.glb, .vrm): it does not start with the GLB header");
   if (u32_at(bytes, 4) != kVersion)

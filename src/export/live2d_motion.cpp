@@ -27,15 +27,6 @@ struct Curve {
   std::vector<double> values;  // at the motion's sample times
 };
 
-// The weights' frames up to the duration, and the duration itself, so every curve spans the whole motion
-// and has at least one segment (Cubism reads a curve as a first point and the segments after it).
-std::vector<double> sample_times(double fps, double duration) {
-  std::vector<double> times{0};
-  for (size_t k = 1; double(k) / fps < duration - 1e-9; ++k) times.push_back(double(k) / fps);
-  times.push_back(duration);
-  return times;
-}
-
 std::vector<Curve> curves(const Animation& animation, const std::vector<double>& times,
                           const ExportOptions& options) {
   Curve open{kMouthOpen, {}}, form{kMouthForm, {}};
@@ -65,6 +56,8 @@ std::vector<Curve> curves(const Animation& animation, const std::vector<double>&
 }  // namespace
 
 std::string write_live2d_motion(const Animation& animation, const ExportOptions& options) {
+  // Every curve spans the whole motion and has at least one segment (Cubism reads a curve as a first point
+  // and the segments after it).
   const std::vector<double> times = sample_times(animation.weights.fps, animation.duration);
   // Values are rounded before reduction, and reduced within what rounding values and times leaves of the
   // tolerance (twice the value rounding covers both), so the file's curves are within the tolerance.
