@@ -81,9 +81,13 @@ class RunningView {
 TEST(View, ServesTheViewerTheResultTheAudioAndTheModelUntilSigterm) {
   ASSERT_TRUE(fs::exists(kExampleAudio)) << "build the examples target";
   TempDir dir;
-  const fs::path animation = animation_file(dir);
+  // Japanese file names: the page sees the files under fixed names.
+  const fs::path animation = dir / "結果.json";
+  fs::rename(animation_file(dir), animation);
+  const fs::path audio_file = dir / "こんにちは.wav";
+  fs::copy_file(kExampleAudio, audio_file);
   const bool with_head = fs::exists(kExampleHead);
-  RunningView view(quoted(kExampleAudio) + " --animation " + quoted(animation) +
+  RunningView view(quoted(audio_file) + " --animation " + quoted(animation) +
                    (with_head ? " --model-vrm " + quoted(kExampleHead) : ""));
   std::smatch match;
   ASSERT_TRUE(std::regex_match(view.url(), match, std::regex(R"(http://127\.0\.0\.1:(\d+)/\?(.*))"))) << view.url();
