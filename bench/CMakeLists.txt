@@ -20,3 +20,8 @@ target_compile_definitions(alignment_accuracy PRIVATE
 add_executable(synthesis_accuracy synthesis_accuracy.cpp)
 target_link_libraries(synthesis_accuracy PRIVATE vocalip_lib)
 target_compile_definitions(synthesis_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
+
+# Streaming lip sync against the offline result of the same audio and text: one table (bench/stream_accuracy.cpp).
+add_executable(stream_accuracy stream_accuracy.cpp)
+target_link_libraries(stream_accuracy PRIVATE vocalip_lib)
+target_compile_definitions(stream_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")

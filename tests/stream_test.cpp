@@ -115,6 +115,10 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
   Aligner aligner;
   std::vector<double> streamed_height, offline_height;
   size_t bilabials = 0, closed = 0;
+  // Sum of squared second differences of the weights: where one synthesis window's result meets the next
+  // without blending, the frames jump and this triples (measured: 3.0 times the offline result's with no
+  // blending, 1.5 times with the default seam time).
+  double roughness = 0, offline_roughness = 0;
   for (size_t which : {3, 5, 7}) {
     const Utterance u = grid_held_out(which);
     const std::vector<StreamFrame> frames = stream(u, 512);
@@ -122,19 +126,17 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
     const SynthesisResult offline = synthesize(timeline, default_model());
     ASSERT_EQ(frames.size(), offline.weights.frames());
     WeightTrack track{30, offline.weights.targets, std::vector<std::vector<double>>(offline.targets.size())};
-    double largest_step = 0, offline_step = 0;
-    for (size_t k = 0; k < frames.size(); ++k) {
-      for (size_t n = 0; n < frames[k].weights.size(); ++n) {
-        const double w = frames[k].weights[n];
-        ASSERT_TRUE(w >= 0 && w <= 1) << w;
-        track.weights[n].push_back(w);
-        if (k > 0) {
-          largest_step = std::max(largest_step, std::abs(w - frames[k - 1].weights[n]));
-          offline_step = std::max(offline_step, std::abs(offline.weights.weights[n][k] - offline.weights.weights[n][k - 1]));
-        }
+    for (const StreamFrame& f : frames)
+      for (size_t n = 0; n < f.weights.size(); ++n) {
+        ASSERT_TRUE(f.weights[n] >= 0 && f.weights[n] <= 1) << f.weights[n];
+        track.weights[n].push_back(f.weights[n]);
       }
-    }
-    EXPECT_LT(largest_step, std::max(0.35, offline_step + 0.1)) << "utterance " << which;
+    for (size_t k = 1; k + 1 < frames.size(); ++k)
+      for (size_t n = 0; n < track.weights.size(); ++n) {
+        roughness += std::pow(track.weights[n][k + 1] - 2 * track.weights[n][k] + track.weights[n][k - 1], 2);
+        const auto& w = offline.weights.weights[n];
+        offline_roughness += std::pow(w[k + 1] - 2 * w[k] + w[k - 1], 2);
+      }
     const LipTrajectory shown = reproduce_lips(track, offline.targets);
     for (size_t k = 0; k < frames.size(); ++k) {
       streamed_height.push_back(shown.samples[k].height);
@@ -151,6 +153,7 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
       closed += lowest <= 0.15;
     }
   }
+  EXPECT_LT(roughness, 2 * offline_roughness) << roughness << " vs offline " << offline_roughness;
   // The stream decides the first phones on little audio (its running cepstral mean has not settled), and may
   // misplace an utterance's first word; later bilabials close.
   EXPECT_GE(bilabials, 6u);

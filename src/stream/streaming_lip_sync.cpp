@@ -223,4 +223,14 @@ std::vector<StreamFrame> StreamingLipSync::finish() { return impl_->finish(); }
 
 double StreamingLipSync::received_seconds() const { return double(impl_->received()) / kAlignSampleRate; }
 
+Timeline StreamingLipSync::timeline() const {
+  Timeline timeline;
+  timeline.language = impl_->language;
+  StreamPhones phones = impl_->aligner.phones(0);
+  for (PhoneSegment& s : phones.segments)
+    if (s.start < phones.committed_until) timeline.segments.push_back(std::move(s));
+  if (!timeline.segments.empty()) timeline.segments.back().end = phones.committed_until;
+  return timeline;
+}
+
 }  // namespace vocalip

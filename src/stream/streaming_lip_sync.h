@@ -67,6 +67,8 @@ class StreamingLipSync {
   std::vector<StreamFrame> finish();
 
   double received_seconds() const;
+  // The phones committed so far (after finish(): the whole stream's), from 0: what the frames out were made of.
+  Timeline timeline() const;
 
  private:
   struct Impl;
