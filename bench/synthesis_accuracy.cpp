@@ -155,6 +155,28 @@ double measured_closure_rate(const std::vector<Utterance>& set, double closed_le
   return bilabials ? static_cast<double>(closed) / static_cast<double>(bilabials) : std::nan("");
 }
 
+// How noisy the measured heights of a set are next to how far they move: the median over utterances of
+// (median |second difference| between consecutive frames) / (5th to 95th percentile range). Unit-free; high
+// where the tracker jitters on a small mouth (GRID README: s26 is flagged low-confidence).
+double jitter_to_range(const std::vector<Utterance>& set) {
+  std::vector<double> ratios;
+  for (const Utterance& u : set) {
+    std::vector<double> heights, jumps;
+    for (size_t k = 0; k < u.measured.lips.size(); ++k) {
+      if (!u.measured.valid[k]) continue;
+      heights.push_back(u.measured.lips[k].height);
+      if (k >= 2 && u.measured.valid[k - 1] && u.measured.valid[k - 2])
+        jumps.push_back(std::abs(u.measured.lips[k].height - 2 * u.measured.lips[k - 1].height + u.measured.lips[k - 2].height));
+    }
+    if (heights.size() < 10 || jumps.empty()) continue;
+    std::sort(heights.begin(), heights.end()), std::sort(jumps.begin(), jumps.end());
+    const double range = heights[heights.size() * 95 / 100] - heights[heights.size() * 5 / 100];
+    if (range > 0) ratios.push_back(jumps[jumps.size() / 2] / range);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  return ratios.empty() ? std::nan("") : ratios[ratios.size() / 2];
+}
+
 // The closed level: how closed the measured mouth is in relaxed pauses of the training data.
 double closed_level_of(const std::vector<TrainingUtterance>& training, const SpeakerModel& speaker) {
   std::vector<double> heights;
@@ -294,9 +316,11 @@ void set_option(SynthesisOptions& o, const std::string& assignment) {
       {"min_sigma", &o.blend.min_sigma},
       {"max_sigma", &o.blend.max_sigma},
       {"gaussian_spacing", &o.blend.gaussian_spacing},
+      {"width_weight", &o.blend.width_weight},
   };
   if (auto it = options.find(name); it != options.end()) *it->second = value;
   else if (name == "enforce_bilabial_closure") o.motion.enforce_bilabial_closure = value != 0;
+  else if (name == "close_bilabials") o.blend.close_bilabials = value != 0;
   else throw Error("--set: unknown option '" + name + "'");
 }
 
@@ -396,7 +420,7 @@ int main(int argc, char** argv) {
     SynthesisOptions first_instance = ours, gradient_descent = ours, no_enforcement = ours;
     first_instance.motion.selection = UnitSelection::FirstInstance;
     gradient_descent.motion.solver = ScaleSolver::GradientDescent;
-    no_enforcement.motion.enforce_bilabial_closure = false;
+    no_enforcement.motion.enforce_bilabial_closure = false, no_enforcement.blend.close_bilabials = false;
     const std::vector<Method> methods = {
         {"this method", [&](const Timeline& t) { return from_synthesis(t, model, ours); }},
         {"baseline: hold targets, linear ramps", [&](const Timeline& t) { return hold_and_ramp(t, model); }},
@@ -433,6 +457,10 @@ int main(int argc, char** argv) {
     for (const std::string& name : set_order)
       if (name.find("(GRID") == std::string::npos) std::printf("%s: %zu utterances; ", name.c_str(), sets.at(name).size());
     std::printf("%zu validation utterances flagged low-confidence by the aligner (kept); whole run %.1f s\n", validation_flagged, seconds);
+    std::printf("measured-lip jitter / range (median per utterance; lower = cleaner tracking):");
+    for (const std::string& name : set_order)
+      if (name.find("(GRID") == std::string::npos) std::printf(" %s %.2f;", name.c_str(), jitter_to_range(sets.at(name)));
+    std::printf("\n");
   } catch (const Error& e) {
     std::cerr << "synthesis_accuracy: " << e.what() << "\n";
     return 1;

@@ -124,7 +124,7 @@ void expect_continuous(const SynthesisResult& r) {
 // show reaches the closed level of a rig.
 void expect_closures(const Timeline& timeline, const SynthesisResult& r) {
   const double closed_height = LipMotionOptions{}.closed_height;
-  const double rig_closed_height = SynthesisOptions{}.rig_closed_height;
+  const double rig_closed_height = 0.05;  // a rig's mouth reads as closed only where its vowel weights are near 0
   for (size_t s = 0; s < timeline.segments.size(); ++s) {
     if (lip_group(timeline, s) != "bilabial") continue;
     const PhoneSegment& seg = timeline.segments[s];
@@ -216,7 +216,9 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
     size_t target;
     double amplitude, centre, sigma;
   };
+  // The lips close at the bilabial as the fit's closure gain closes them.
   const std::vector<Known> known = {{0, 0.9, 0.38, 0.05}, {1, 0.7, 0.6, 0.07}, {0, 0.5, 0.86, 0.04}};
+  const PhoneSegment bilabial{0.45, 0.5, "B", ""};
   LipTrajectory x{0, kLipMotionRate, {}};
   for (int k = 0; k <= 150; ++k) {
     LipSample s;
@@ -224,7 +226,8 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
       const double w = g.amplitude * std::exp(-0.5 * std::pow((k / kLipMotionRate - g.centre) / g.sigma, 2));
       s.width += w * targets[g.target].shape.width, s.height += w * targets[g.target].shape.height;
     }
-    x.samples.push_back(s);
+    const double closing = closure_factor(k / kLipMotionRate, bilabial);
+    x.samples.push_back({s.width * closing, s.height * closing});
   }
   const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.5);
   ASSERT_EQ(fit.weights.targets, (std::vector<std::string>{"a", "u"}));
@@ -234,6 +237,7 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
   for (size_t k = 0; k < shown.samples.size(); ++k)
     squared += std::pow(shown.samples[k].height - x.samples[k].height, 2) + std::pow(shown.samples[k].width - x.samples[k].width, 2);
   EXPECT_LT(std::sqrt(squared / shown.samples.size()), 0.02);
+  EXPECT_LT(shown.at(0.475).height, 1e-6);  // closed at the middle of the bilabial
   // Each Gaussian stays in a segment of its own target.
   for (const GaussianComponent& g : fit.components) {
     const auto in = std::find_if(segments.begin(), segments.end(), [&](const BlendSegment& s) { return g.centre >= s.start && g.centre <= s.end && s.group == targets[g.target].name; });
@@ -242,6 +246,20 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
     EXPECT_LE(g.sigma, BlendOptions{}.max_sigma + 1e-12);
     EXPECT_GE(g.amplitude, 0.0);
   }
+}
+
+TEST(BlendWeights, BilabialClosureLeavesTargetsMadeForBilabialsOpen) {
+  // A rig shape for p/b/m (lips pressed, corners in) keeps its weight where the vowels' weights must close.
+  const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"press", {-0.5, 0.1}, {"bilabial"}}};
+  const std::vector<BlendSegment> segments = {{0, 0.3, "sil"}, {0.3, 0.45, "a"}, {0.45, 0.55, "bilabial"}, {0.55, 0.7, "a"}, {0.7, 1.2, "sil"}};
+  LipTrajectory x{0, kLipMotionRate, {}};
+  for (int k = 0; k <= 120; ++k) {
+    const double t = k / kLipMotionRate, press = 0.8 * std::exp(-0.5 * std::pow((t - 0.5) / 0.04, 2));
+    x.samples.push_back({press * targets[1].shape.width, press * targets[1].shape.height});
+  }
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.2);
+  EXPECT_NEAR(fit.weights.weights[1][50], 0.8, 0.05);
+  EXPECT_EQ(fit.weights.weights[0][50], 0.0);
 }
 
 // ---- the whole stage on the hand-made model ----
@@ -314,7 +332,8 @@ TEST(Synthesis, ExtraTargetsSitOnlyInTheirGroups) {
   const auto& fv = r.weights.weights.back();
   for (size_t k = 0; k < fv.size(); ++k) {
     const double time = static_cast<double>(k) / 30;
-    if (time < 0.7 - 0.5 || time > 0.8 + 0.5) EXPECT_EQ(fv[k], 0.0) << time;  // Gaussians reach 4 sigma at most
+    const double reach = 4 * BlendOptions{}.max_sigma;  // Gaussians reach 4 sigma at most
+    if (time < 0.7 - reach || time > 0.8 + reach) EXPECT_EQ(fv[k], 0.0) << time;
   }
   EXPECT_EQ(r.targets.back().name, "fv");
 }

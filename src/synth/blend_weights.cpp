@@ -7,6 +7,7 @@
 #include "model/vocalic_units.h"
 #include "phones/phone_set.h"
 #include "synth/band_matrix.h"
+#include "synth/lip_motion.h"
 
 namespace vocalip {
 namespace {
@@ -18,8 +19,8 @@ constexpr double kSupportSigmas = 4;
 constexpr double kAmplitudeRidge = 1e-4;
 constexpr double kTargetQuantile = 0.9;
 // The fit sees the trajectory at this rate: lips move below 10 Hz, and the narrowest Gaussian (min_sigma,
-// 30 ms) still spans several samples.
-constexpr double kFitRate = 50;
+// 50 ms) still spans several samples. (50 Hz fitted no better on the development split, at 1.4 times the cost.)
+constexpr double kFitRate = 100.0 / 3;
 constexpr double kInitialDamping = 1e-3;  // relative to the largest curvature
 constexpr double kMaxDamping = 1e12;
 constexpr double kMinCurvature = 1e-12;
@@ -34,6 +35,7 @@ struct Component {
   size_t target = 0;
   LipSample shape;
   double lo = 0, hi = 0;  // bounds of the centre
+  bool closes = false;    // its weight falls at bilabials (the closure gain applies)
   double free[3] = {0, 0, 0};  // alpha, beta, gamma
   double amplitude = 0, centre = 0, sigma = 0;
 };
@@ -51,8 +53,8 @@ double gaussian(double t, double centre, double sigma) {
 // One window of the fit: trajectory samples [begin, end) and the Gaussians placed in its segments.
 class WindowFit {
  public:
-  WindowFit(const LipTrajectory& x, size_t begin, size_t end, const BlendOptions& options)
-      : x_(x), begin_(begin), end_(end), options_(options), max_reach_(kSupportSigmas * options.max_sigma) {}
+  WindowFit(const LipTrajectory& x, const std::vector<double>& gain, size_t begin, size_t end, const BlendOptions& options)
+      : x_(x), gain_(gain), begin_(begin), end_(end), options_(options), max_reach_(kSupportSigmas * options.max_sigma) {}
 
   void set_bounded(Component& c) const {
     c.amplitude = logistic(c.free[0]);
@@ -134,13 +136,13 @@ class WindowFit {
       active.clear();
       for (size_t g = first_candidate; g < n && components[g].lo - max_reach_ <= t; ++g) {
         const double z = (t - components[g].centre) / components[g].sigma;
-        if (std::abs(z) <= kSupportSigmas) active.push_back({g, std::exp(-0.5 * z * z)});
+        if (std::abs(z) <= kSupportSigmas) active.push_back({g, gain(components[g], k) * std::exp(-0.5 * z * z)});
       }
       for (size_t a = 0; a < active.size(); ++a) {
         const LipSample& ka = components[active[a].first].shape;
-        rhs[active[a].first] += active[a].second * dot(ka, x_.samples[k]);
+        rhs[active[a].first] += active[a].second * weighted_dot(ka, x_.samples[k]);
         for (size_t b = 0; b <= a; ++b)
-          normal.at(active[a].first, active[b].first) += active[a].second * active[b].second * dot(ka, components[active[b].first].shape);
+          normal.at(active[a].first, active[b].first) += active[a].second * active[b].second * weighted_dot(ka, components[active[b].first].shape);
       }
     }
     for (size_t g = 0; g < n; ++g) normal.at(g, g) += kAmplitudeRidge + kMinCurvature;
@@ -177,7 +179,7 @@ class WindowFit {
     for (const Component& c : components) {
       const auto [lo, hi] = support(c);
       for (size_t k = lo; k < hi; ++k) {
-        const double w = c.amplitude * gaussian(x_.time(k), c.centre, c.sigma);
+        const double w = gain(c, k) * c.amplitude * gaussian(x_.time(k), c.centre, c.sigma);
         model[k - begin_].width += w * c.shape.width;
         model[k - begin_].height += w * c.shape.height;
       }
@@ -185,8 +187,9 @@ class WindowFit {
     const double d2 = options_.loss_scale * options_.loss_scale;
     double cost = 0;
     for (size_t k = begin_; k < end_; ++k)
-      for (double r : {x_.samples[k].width - model[k - begin_].width, x_.samples[k].height - model[k - begin_].height})
-        cost += 2 * d2 * (std::sqrt(1 + r * r / d2) - 1);
+      for (const auto& [r, w] : {std::pair{x_.samples[k].width - model[k - begin_].width, options_.width_weight},
+                                std::pair{x_.samples[k].height - model[k - begin_].height, 1.0}})
+        cost += w * 2 * d2 * (std::sqrt(1 + r * r / d2) - 1);
     for (const Component& c : components) cost += kAmplitudeRidge * c.amplitude * c.amplitude;
     return cost;
   }
@@ -219,14 +222,14 @@ class WindowFit {
         const Component& c = components[g];
         const double z = (t - c.centre) / c.sigma;
         if (std::abs(z) > kSupportSigmas) continue;
-        const double phi = std::exp(-0.5 * z * z);
+        const double phi = gain(c, k) * std::exp(-0.5 * z * z);
         active.push_back({g, {chain[g][0] * phi, chain[g][1] * c.amplitude * phi * z / c.sigma,
                               chain[g][2] * c.amplitude * phi * z * z / c.sigma}});
       }
       if (active.empty()) continue;
       const LipSample r{x_.samples[k].width - model[k - begin_].width, x_.samples[k].height - model[k - begin_].height};
       // Soft-L1 weights: 1 for small residuals, falling as 1/|r| beyond the knee.
-      const LipSample weight{1 / std::sqrt(1 + r.width * r.width / d2), 1 / std::sqrt(1 + r.height * r.height / d2)};
+      const LipSample weight{options_.width_weight / std::sqrt(1 + r.width * r.width / d2), 1 / std::sqrt(1 + r.height * r.height / d2)};
       for (size_t a = 0; a < active.size(); ++a) {
         const LipSample& ka = components[active[a].index].shape;
         const double pull = weight.width * ka.width * r.width + weight.height * ka.height * r.height;
@@ -251,7 +254,12 @@ class WindowFit {
     }
   }
 
+  double weighted_dot(const LipSample& a, const LipSample& b) const { return options_.width_weight * a.width * b.width + a.height * b.height; }
+  // What a component's Gaussian is multiplied by at sample k (the closure gain, or 1).
+  double gain(const Component& c, size_t k) const { return c.closes ? gain_[k] : 1.0; }
+
   const LipTrajectory& x_;
+  const std::vector<double>& gain_;  // per sample of x_
   size_t begin_, end_;
   const BlendOptions& options_;
   double max_reach_;
@@ -262,6 +270,23 @@ double quantile(std::vector<double> values, double q) {
   const double pos = q * static_cast<double>(values.size() - 1);
   const size_t lo = static_cast<size_t>(pos), hi = std::min(lo + 1, values.size() - 1);
   return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+// The closure gain at times start + k / rate, k < count: the product of closure_factor over the bilabial
+// segments (1 everywhere if closing is off).
+std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, double start, double rate, size_t count,
+                                  bool close) {
+  std::vector<double> gain(count, 1.0);
+  if (!close) return gain;
+  for (const BlendSegment& s : segments) {
+    if (s.group != "bilabial") continue;
+    const PhoneSegment bilabial{s.start, s.end, {}, {}};
+    const double centre = (s.start + s.end) / 2, reach = (s.end - s.start) / 4 + kClosureRampSeconds;
+    const double first = std::max(0.0, std::ceil((centre - reach - start) * rate));
+    for (size_t k = static_cast<size_t>(first); k < count && start + static_cast<double>(k) / rate <= centre + reach; ++k)
+      gain[k] *= closure_factor(start + static_cast<double>(k) / rate, bilabial);
+  }
+  return gain;
 }
 
 size_t sample_index(const LipTrajectory& x, double t) {
@@ -316,6 +341,8 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
   const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(estimate.sample_rate / kFitRate)));
   LipTrajectory trajectory{estimate.start_time, estimate.sample_rate / static_cast<double>(stride), {}};
   for (size_t k = 0; k < estimate.samples.size(); k += stride) trajectory.samples.push_back(estimate.samples[k]);
+  const std::vector<double> fit_gain = closure_gains(segments, trajectory.start_time, trajectory.sample_rate,
+                                                     trajectory.samples.size(), options.close_bilabials);
   const double reach = kSupportSigmas * options.max_sigma;
   // Windows meet in the middle of pauses long enough that no Gaussian of one reaches a sample of the next:
   // fitting them one by one is then exactly the fit of the whole.
@@ -338,6 +365,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
         Component c;
         c.target = n;
         c.shape = target.shape;
+        c.closes = std::find(target.groups.begin(), target.groups.end(), "bilabial") == target.groups.end();
         c.lo = s.start + m * share;
         c.hi = c.lo + share;
         const double centre = (c.lo + c.hi) / 2;
@@ -352,12 +380,13 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
   for (const BlendTarget& t : targets) out.weights.targets.push_back(t.name);
   const size_t frames = static_cast<size_t>(std::floor(duration * fps + 1e-9)) + 1;
   out.weights.weights.assign(targets.size(), std::vector<double>(frames, 0.0));
+  const std::vector<double> frame_gain = closure_gains(segments, 0, fps, frames, options.close_bilabials);
   for (size_t w = 0; w < windows.size(); ++w) {
     const size_t begin = w == 0 ? 0 : sample_index(trajectory, splits[w - 1]);
     const size_t end = w == splits.size() ? trajectory.samples.size() : sample_index(trajectory, splits[w]);
     // Components are placed in segment order and, within a segment, per target; ordering by their bounds
     // keeps the normal equations banded.
-    const WindowFit fit(trajectory, begin, end, options);
+    const WindowFit fit(trajectory, fit_gain, begin, end, options);
     for (size_t g = 0; g < windows[w].size(); ++g) fit.start(windows[w][g], starts[w][g][0], starts[w][g][1], starts[w][g][2]);
     std::stable_sort(windows[w].begin(), windows[w].end(), [](const Component& a, const Component& b) { return a.lo < b.lo; });
     fit.fit(windows[w]);
@@ -366,7 +395,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
       auto& weight = out.weights.weights[c.target];
       const double first = std::max(0.0, std::ceil((c.centre - kSupportSigmas * c.sigma) * fps));
       for (size_t k = static_cast<size_t>(first); k < frames && static_cast<double>(k) / fps <= c.centre + kSupportSigmas * c.sigma; ++k)
-        weight[k] += c.amplitude * gaussian(static_cast<double>(k) / fps, c.centre, c.sigma);
+        weight[k] += (c.closes ? frame_gain[k] : 1.0) * c.amplitude * gaussian(static_cast<double>(k) / fps, c.centre, c.sigma);
     }
   }
   for (auto& weight : out.weights.weights)

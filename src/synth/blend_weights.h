@@ -3,9 +3,10 @@
 //   x(t) ~ sum_n K_n w_n(t),   w_n(t) = sum_m A_nm exp(-(t - p_nm)^2 / 2 sigma_nm^2),
 // with the Gaussians of target n only in segments whose group target n may occupy (a vowel target: segments
 // of that vowel), each centre p_nm bounded to its own share of its segment, 0 <= A <= 1 and sigma within
-// [min_sigma, max_sigma]. The loss is soft-L1 (a smooth absolute error, as the poster's |.|), minimised by
-// Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a Gaussian reaches only
-// a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than two
+// [min_sigma, max_sigma]. At bilabials the vowel weights are multiplied by a known closure gain, inside the
+// fit, so that the rig's mouth closes there. The loss is soft-L1 (a smooth absolute error, as the poster's
+// |.|), minimised by Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a
+// Gaussian reaches only a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than two
 // Gaussians reach (8 max_sigma), where nothing moves, so its cost is linear in the length of the speech.
 #include <string>
 #include <vector>
@@ -33,12 +34,22 @@ struct BlendSegment {
 };
 
 struct BlendOptions {
+  // Defaults chosen on the development split of the GRID training data (synthesis_accuracy --development).
   double loss_scale = 0.05;  // soft-L1 knee, model units: errors beyond it count linearly
+  // Of width errors in the loss, relative to height errors. The vowel targets span only a few directions of
+  // (width, height), so much of the trajectory's width cannot be shown; weighting it fully bends the heights
+  // towards width errors the rig cannot fix anyway (development: height r of the shown lips 0.776 at 1 and
+  // 0.5, 0.785 at 0.25, 0.776 at 0.1; width r 0.389 at 1, 0.368 at 0.25).
+  double width_weight = 0.25;
   // A Gaussian narrower than min_sigma opens or closes the mouth faster than lips move; one wider than
-  // max_sigma blurs neighbouring syllables together.
+  // max_sigma blurs neighbouring syllables together and opens the mouth in the short pauses around them.
   double min_sigma = 0.03;
   double max_sigma = 0.12;
   double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
+  // The weights of targets not made for bilabials fall to 0 over the middle of every p/b/m segment
+  // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
+  // the Gaussians to the lips as closed, instead of cutting them down afterwards.
+  bool close_bilabials = true;
   int max_iterations = 20;
 };
 

@@ -30,29 +30,6 @@ std::vector<BlendTarget> checked_targets(const UnitModel& model, const std::vect
   return targets;
 }
 
-// The rig closes the mouth at a bilabial only if all weights fall there: where the reproduced lips stay
-// open through a p/b/m segment, the weights get the same closure as the trajectory (lip_motion.h).
-void close_weights_at_bilabials(const Timeline& timeline, const std::vector<BlendTarget>& targets,
-                                double closed_height, WeightTrack& weights) {
-  const LipTrajectory shown = reproduce_lips(weights, targets);
-  const double fps = weights.fps;
-  for (size_t s = 0; s < timeline.segments.size(); ++s) {
-    if (lip_group(timeline, s) != "bilabial") continue;
-    const PhoneSegment& segment = timeline.segments[s];
-    const size_t first = static_cast<size_t>(std::ceil(segment.start * fps - 1e-9));
-    const size_t last = std::min(weights.frames() - 1, static_cast<size_t>(std::floor(segment.end * fps + 1e-9)));
-    double lowest = shown.at((segment.start + segment.end) / 2).height;
-    for (size_t k = first; k <= last; ++k) lowest = std::min(lowest, shown.samples[k].height);
-    if (lowest <= closed_height) continue;
-    const double reach = (segment.end - segment.start) / 4 + kClosureRampSeconds;
-    const size_t from = static_cast<size_t>(std::max(0.0, std::ceil(((segment.start + segment.end) / 2 - reach) * fps)));
-    for (size_t k = from; k < weights.frames() && static_cast<double>(k) / fps <= (segment.start + segment.end) / 2 + reach; ++k) {
-      const double factor = closure_factor(static_cast<double>(k) / fps, segment);
-      for (auto& track : weights.weights) track[k] *= factor;
-    }
-  }
-}
-
 }  // namespace
 
 SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, const SynthesisOptions& options) {
@@ -68,8 +45,6 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(timeline, model), result.targets,
                                    options.fps, duration, options.blend);
   result.weights = std::move(fit.weights);
-  if (options.motion.enforce_bilabial_closure)
-    close_weights_at_bilabials(timeline, result.targets, options.rig_closed_height, result.weights);
   result.lip = resample(result.motion.trajectory, options.fps, result.weights.frames());
   result.reproduction = reproduce_lips(result.weights, result.targets);
   return result;

@@ -20,10 +20,6 @@ struct SynthesisOptions {
   double fps = 30;  // output frame rate, kMinFps .. kMaxFps
   LipMotionOptions motion;
   BlendOptions blend;
-  // The reproduced height (sum_n K_n w_n) at or below which a rig's mouth reads as closed. Lower than
-  // motion.closed_height: that level is where the measured lips of real speakers read as closed (a landmark
-  // tracker never sees the lips at 0), but a rig's mouth is closed only where its vowel weights are near 0.
-  double rig_closed_height = 0.05;
   // Rig shapes beyond the five vowels, e.g. {"closed", {0, -0.05}, {"bilabial"}} or a f/v shape on
   // "labiodental" segments. Their weights follow the vowels' in the track.
   std::vector<BlendTarget> extra_targets;
