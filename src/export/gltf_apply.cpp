@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <set>
 #include <sstream>
 
 #include "core/embedded_data.h"
@@ -18,7 +17,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 using export_detail::VrmPreset;
 
-// Keys are float32, and one sampler carries all morphs of a mesh (see animated_model_bytes).
+// Keys are stored as float32: reduce within what float rounding leaves of the tolerance.
 constexpr double kFloatMargin = 1e-6;
 constexpr size_t kListedMorphs = 40;  // morph names an error message lists at most
 
@@ -241,10 +240,7 @@ std::string animated_model_bytes(const AnimatableModel& model, const Animation& 
   if (!(keyframe_tolerance >= 0)) throw Error("the keyframe tolerance must be 0 or more");
   export_detail::check_animation(animation);
   const std::vector<double> times = export_detail::sample_times(animation.weights.fps, animation.duration);
-  // One sampler holds all morphs of a mesh, so its keys are the union of each morph's keys. Each morph is
-  // reduced within half the tolerance: between two keys of the union, the line is within half the tolerance
-  // of the morph's own reduced line, which is within half the tolerance of its samples.
-  const double tolerance = std::max(0.0, keyframe_tolerance / 2 - kFloatMargin);
+  const double tolerance = std::max(0.0, keyframe_tolerance - kFloatMargin);
   Glb glb = model.glb;
   const Json& meshes = array_of(glb.json, "meshes");
   const Json& nodes = array_of(glb.json, "nodes");
@@ -261,11 +257,12 @@ std::string animated_model_bytes(const AnimatableModel& model, const Animation& 
   }
   Json channels = Json::array(), samplers = Json::array();
   for (auto& [mesh, morphs] : curves) {
-    std::set<size_t> keys;
+    std::vector<std::vector<double>> bound;
     for (auto& [morph, curve] : morphs) {
       for (double& value : curve) value = std::clamp(value, 0.0, 1.0);  // expressions add up, morphs stop at 1
-      for (size_t k : keyframes_within(curve, tolerance)) keys.insert(k);
+      bound.push_back(curve);
     }
+    const std::vector<size_t> keys = shared_keyframes_within(bound, tolerance);  // one sampler: shared keys
     std::vector<size_t> users;
     for (size_t n = 0; n < nodes.size(); ++n)
       if (index_in(nodes[n], "mesh") == mesh) users.push_back(n);

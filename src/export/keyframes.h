@@ -12,4 +12,8 @@ namespace vocalip {
 // (linear time, so a 10-minute track costs no more per frame than a short one).
 std::vector<size_t> keyframes_within(const std::vector<double>& values, double tolerance);
 
+// The same for curves that share their keys (one glTF sampler animates all morphs of a mesh): every curve,
+// interpolated between the kept samples, is within tolerance. All curves have the same number of samples.
+std::vector<size_t> shared_keyframes_within(const std::vector<std::vector<double>>& curves, double tolerance);
+
 }  // namespace vocalip
