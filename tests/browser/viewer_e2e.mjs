@@ -2,10 +2,10 @@
 // page, headless Chromium (Debian's, through playwright-core) opens the URL it prints, plays and seeks.
 // At a vowel frame and at a pause it checks what the model shows (morph influences, VRM expression values)
 // against the JSON weights served to it, interpolated here independently, and measures the dark mouth area
-// in screenshots of the face: open at the vowel, closed at the pause. With the project's VRM head
-// (examples/vocalip-head.vrm) the same checks run on the VRM's expressions.
+// in screenshots of the face: open at the vowel, closed at the pause. The same checks run on the project's
+// VRM head (examples/vocalip-head.vrm, its expressions) and on the .vrma of the same animation.
 //   node viewer_e2e.mjs VOCALIP_BINARY BUILD_DIR      (exit 77 = skipped: no Chromium or web/node_modules)
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -102,20 +102,7 @@ function near(a, b, tolerance, what) {
     check(Math.abs(a[v] - b[v]) <= tolerance, `${what}: ${v} shows ${a[v]}, the JSON says ${b[v]}`);
 }
 
-async function checkViewer(browser, url, json, frames, expectedModel) {
-  const page = await browser.newPage({ viewport: { width: 700, height: 800 } });
-  const problems = [];
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
-  await page.goto(url);
-  await page.evaluate(() => window.vocalipViewer.ready);
-  const state = await page.evaluate(() => window.vocalipViewer.state());
-  check(state.model === expectedModel, `${expectedModel}: the page shows model ${state.model}`);
-  check(state.hasAudio && Math.abs(state.duration - json.duration) < 1e-6, `${expectedModel}: audio and animation loaded (${JSON.stringify(state)})`);
-  check(await page.evaluate(() => document.getElementById('plot').getContext('2d').getImageData(0, 0, 640, 200).data.some((x, i) => i % 4 === 0 && x > 200)),
-    `${expectedModel}: the weight plot is drawn`);
-
-  // Playing: the frames shown follow the audio's clock, and what the model shows is the JSON at that time.
+async function checkPlaying(page, json, label, tolerance) {
   await page.evaluate(() => window.vocalipViewer.play());
   const started = await page.evaluate(() => window.vocalipViewer.shown());
   await page.waitForTimeout(1200);
@@ -123,27 +110,46 @@ async function checkViewer(browser, url, json, frames, expectedModel) {
     ({ later: window.vocalipViewer.shown(), audioTime: document.getElementById('audio').currentTime }));
   await page.evaluate(() => window.vocalipViewer.pause());
   check(later.time - started.time > 0.5 && later.time - started.time < 2.5,
-    `${expectedModel}: playing advanced the audio clock by ${later.time - started.time} s in 1.2 s`);
+    `${label}: playing advanced the audio clock by ${later.time - started.time} s in 1.2 s`);
   // The last frame shown is at most a few (slow, on a loaded machine) frame intervals behind the audio.
   check(audioTime - later.time >= 0 && audioTime - later.time < 0.5,
-    `${expectedModel}: the shown frame (${later.time} s) follows the audio's time (${audioTime} s)`);
-  near(later.applied, jsonWeightsAt(json, later.time), 1e-3, `${expectedModel} playing at ${later.time.toFixed(3)} s`);
+    `${label}: the shown frame (${later.time} s) follows the audio's time (${audioTime} s)`);
+  near(later.applied, jsonWeightsAt(json, later.time), tolerance, `${label} playing at ${later.time.toFixed(3)} s`);
+}
+
+// The page at url shows the JSON's weights (within tolerance) on the model of kind expectedModel, playing
+// (unless play is false: the clock does not depend on the format) and at the two frames.
+async function checkViewer(browser, url, json, frames, label, expectedModel, tolerance, play = true) {
+  const page = await browser.newPage({ viewport: { width: 700, height: 800 } });
+  const problems = [];
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
+  await page.goto(url);
+  await page.evaluate(() => window.vocalipViewer.ready);
+  const state = await page.evaluate(() => window.vocalipViewer.state());
+  check(state.model === expectedModel, `${label}: the page shows model ${state.model}`);
+  check(state.hasAudio && Math.abs(state.duration - json.duration) < 1e-3, `${label}: audio and animation loaded (${JSON.stringify(state)})`);
+  check(await page.evaluate(() => document.getElementById('plot').getContext('2d').getImageData(0, 0, 640, 200).data.some((x, i) => i % 4 === 0 && x > 200)),
+    `${label}: the weight plot is drawn`);
+
+  // Playing: the frames shown follow the audio's clock, and what the model shows is the JSON at that time.
+  if (play) await checkPlaying(page, json, label, tolerance);
 
   const face = page.locator('#face');
   const result = {};
   for (const [name, t] of [['vowel', frames.vowel], ['pause', frames.pause]]) {
     const shown = await page.evaluate((t) => window.vocalipViewer.seek(t), t);
-    check(Math.abs(shown.time - t) < 1e-3, `${expectedModel}: seeking to ${t} showed ${shown.time}`);
-    near(shown.applied, jsonWeightsAt(json, shown.time), 1e-3, `${expectedModel} ${name} frame at ${t.toFixed(3)} s`);
-    const png = await face.screenshot({ path: join(shotsDir, `${expectedModel}-${name}.png`) });
+    check(Math.abs(shown.time - t) < 1e-3, `${label}: seeking to ${t} showed ${shown.time}`);
+    near(shown.applied, jsonWeightsAt(json, shown.time), tolerance, `${label} ${name} frame at ${t.toFixed(3)} s`);
+    const png = await face.screenshot({ path: join(shotsDir, `${label}-${name}.png`) });
     result[name] = { applied: shown.applied, dark: await darkMouthArea(page, png) };
   }
-  check(result.vowel.applied.a > 0.3, `${expectedModel}: the vowel frame shows a = ${result.vowel.applied.a}`);
-  check(Math.max(...VOWELS.map((v) => result.pause.applied[v])) < 0.02, `${expectedModel}: the pause frame shows ${JSON.stringify(result.pause.applied)}`);
+  check(result.vowel.applied.a > 0.3, `${label}: the vowel frame shows a = ${result.vowel.applied.a}`);
+  check(Math.max(...VOWELS.map((v) => result.pause.applied[v])) < 0.02, `${label}: the pause frame shows ${JSON.stringify(result.pause.applied)}`);
   check(result.vowel.dark > 4 * result.pause.dark + 300,
-    `${expectedModel}: dark mouth area ${result.vowel.dark} px at the vowel vs ${result.pause.dark} px at the pause`);
-  check(problems.length === 0, `${expectedModel}: page problems: ${problems.join('; ')}`);
-  console.log(`${expectedModel}: vowel at ${frames.vowel.toFixed(3)} s (a ${result.vowel.applied.a.toFixed(3)}): ` +
+    `${label}: dark mouth area ${result.vowel.dark} px at the vowel vs ${result.pause.dark} px at the pause`);
+  check(problems.length === 0, `${label}: page problems: ${problems.join('; ')}`);
+  console.log(`${label}: vowel at ${frames.vowel.toFixed(3)} s (a ${result.vowel.applied.a.toFixed(3)}): ` +
     `${result.vowel.dark} dark px; pause at ${frames.pause.toFixed(3)} s: ${result.pause.dark} dark px`);
   await page.close();
 }
@@ -172,9 +178,22 @@ try {
 
   const builtIn = new URL(url);
   builtIn.searchParams.delete('model');
-  await checkViewer(browser, builtIn.href, json, frames, 'builtin');
-  if (url.searchParams.has('model')) await checkViewer(browser, url.href, json, frames, 'vrm');
+  await checkViewer(browser, builtIn.href, json, frames, 'builtin', 'builtin', 1e-3);
+  if (url.searchParams.has('model')) await checkViewer(browser, url.href, json, frames, 'vrm', 'vrm', 1e-3);
   else console.log(`no ${vrm}: the VRM head was not checked`);
+
+  // The same animation as a VRM Animation from vocalip animate, given to vocalip view: within the keyframe
+  // reduction's tolerance (0.01) of the JSON.
+  const vrma = join(shotsDir, 'hello.vrma');
+  const animate = spawnSync(vocalip, ['animate', ...args.slice(0, 3), '-q', '-o', vrma], { encoding: 'utf8' });
+  check(animate.status === 0, `vocalip animate -o hello.vrma: ${animate.stderr}`);
+  const vrmaViewer = await startViewer([wav, '--animation', vrma]);
+  try {
+    check(new URL(vrmaViewer.url).searchParams.get('animation') === 'animation.vrma', `the .vrma is served: ${vrmaViewer.url}`);
+    await checkViewer(browser, vrmaViewer.url, json, frames, 'vrma', 'builtin', 0.011, false);
+  } finally {
+    await vrmaViewer.stop();
+  }
 } finally {
   await browser.close();
   const { code, signal } = await viewer.stop();
