@@ -296,6 +296,10 @@ TEST(GltfApply, FilesThatAreNotGlbAreRefused) {
   bad_chunk[13] = '\xff';
   bad_chunk[14] = '\xff';
   EXPECT_NE(error_of([&] { animatable_model(bad_chunk, "bad.glb", {}); }).find("corrupt"), std::string::npos);
+  Glb external = parse_glb(glb, "model.glb");
+  external.json["buffers"][0]["uri"] = "model.bin";
+  EXPECT_NE(error_of([&] { animatable_model(glb_bytes(external), "split.glb", {}); }).find("outside the GLB"),
+            std::string::npos);
   Glb version_one = parse_glb(glb, "model.glb");
   version_one.json["asset"]["version"] = "1.0";
   EXPECT_NE(error_of([&] { animatable_model(glb_bytes(version_one), "old.glb", {}); }).find("not a glTF 2.0 asset"),

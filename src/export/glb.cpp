@@ -49,12 +49,10 @@ const char* type_of(int components) {
 
 // Buffer 0, the BIN chunk, made ready to take more bytes at a 4-byte boundary.
 void prepare_bin_buffer(Glb& glb) {
+  check_appendable(glb);
   auto& buffers = glb.json["buffers"];
   if (buffers.is_null()) buffers = nlohmann::ordered_json::array();
   if (buffers.empty()) buffers.push_back({{"byteLength", 0}});
-  if (buffers[0].contains("uri"))
-    throw Error("the model keeps its buffer 0 outside the GLB (uri '" + buffers[0]["uri"].get<std::string>() +
-                "'); re-export it as one self-contained .glb");
   glb.bin.resize(padded(glb.bin.size()), '\0');
 }
 
@@ -69,6 +67,14 @@ size_t append_view(Glb& glb, const void* data, size_t bytes) {
 }
 
 }  // namespace
+
+void check_appendable(const Glb& glb) {
+  auto buffers = glb.json.find("buffers");
+  if (buffers == glb.json.end()) return;
+  if (!buffers->is_array()) throw Error("the glTF property 'buffers' is not an array");
+  if (!buffers->empty() && (*buffers)[0].is_object() && (*buffers)[0].contains("uri"))
+    throw Error("the model keeps its data outside the GLB (buffer 0 has a uri); re-export it as one self-contained .glb");
+}
 
 Glb parse_glb(std::string_view bytes, const std::string& what) {
   if (!bytes.empty() && (bytes.front() == '{' || bytes.front() == ' ' || bytes.front() == '\n'))

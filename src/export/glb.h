@@ -22,6 +22,9 @@ Glb parse_glb(std::string_view bytes, const std::string& what);
 // The GLB file: header, JSON chunk (padded with spaces), BIN chunk (padded with zeros) if bin is not empty.
 std::string glb_bytes(const Glb& glb);
 
+// Throws Error unless data can be appended to buffer 0 (a GLB whose buffer 0 is an external file cannot).
+void check_appendable(const Glb& glb);
+
 // Appends values (float32, little-endian) to buffer 0 as a new bufferView and accessor of `components`
 // floats an element (1 SCALAR, 3 VEC3, 4 VEC4); with_bounds adds the min and max glTF requires of animation
 // inputs and vertex positions. Creates buffer 0 if there is none. Returns the accessor's index.

@@ -68,7 +68,8 @@ size_t morph_count(const Json& mesh) {
 std::vector<std::string> morph_names_of(const Json& mesh) {
   std::vector<std::string> names(morph_count(mesh));
   const Json* extras = member(mesh, "extras");
-  const Json& listed = extras ? array_of(*extras, "targetNames") : array_of(Json(), "");
+  if (!extras) return names;
+  const Json& listed = array_of(*extras, "targetNames");
   for (size_t k = 0; k < names.size() && k < listed.size(); ++k)
     if (listed[k].is_string()) names[k] = listed[k].get<std::string>();
   return names;
@@ -197,6 +198,7 @@ void add_method(std::string& found_by, const char* method) {
 AnimatableModel animatable_model(std::string_view bytes, const std::string& name,
                                  const std::map<std::string, std::string>& morph_names) {
   AnimatableModel model{parse_glb(bytes, name), name, {}, {}};
+  check_appendable(model.glb);
   const Json& json = model.glb.json;
   for (const auto& [target, morph] : morph_names) {
     std::vector<MorphBinding> found = bindings_by_name(json, target, morph);
