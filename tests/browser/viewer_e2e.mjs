@@ -3,7 +3,7 @@
 // At a vowel frame and at a pause it checks what the model shows (morph influences, VRM expression values)
 // against the JSON weights served to it, interpolated here independently, and measures the dark mouth area
 // in screenshots of the face: open at the vowel, closed at the pause. The same checks run on the project's
-// VRM head (examples/vocalip-head.vrm, its expressions) and on the .vrma of the same animation.
+// VRM head (examples/vocalip-head.vrm, its expressions) and on the .vrma of the same animation without audio.
 //   node viewer_e2e.mjs VOCALIP_BINARY BUILD_DIR      (exit 77 = skipped: no Chromium or web/node_modules)
 import { spawn, spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
@@ -102,24 +102,28 @@ function near(a, b, tolerance, what) {
     check(Math.abs(a[v] - b[v]) <= tolerance, `${what}: ${v} shows ${a[v]}, the JSON says ${b[v]}`);
 }
 
+// Playing: the frames shown follow the clock (the audio element's time, or the page's own clock without
+// audio), and what the model shows is the JSON at the time of the frame.
 async function checkPlaying(page, json, label, tolerance) {
   await page.evaluate(() => window.vocalipViewer.play());
   const started = await page.evaluate(() => window.vocalipViewer.shown());
   await page.waitForTimeout(1200);
-  const { later, audioTime } = await page.evaluate(() =>
-    ({ later: window.vocalipViewer.shown(), audioTime: document.getElementById('audio').currentTime }));
+  const { later, clock } = await page.evaluate(() => ({
+    later: window.vocalipViewer.shown(),
+    clock: document.getElementById('audio').src ? document.getElementById('audio').currentTime : window.vocalipViewer.state().time,
+  }));
   await page.evaluate(() => window.vocalipViewer.pause());
   check(later.time - started.time > 0.5 && later.time - started.time < 2.5,
-    `${label}: playing advanced the audio clock by ${later.time - started.time} s in 1.2 s`);
-  // The last frame shown is at most a few (slow, on a loaded machine) frame intervals behind the audio.
-  check(audioTime - later.time >= 0 && audioTime - later.time < 0.5,
-    `${label}: the shown frame (${later.time} s) follows the audio's time (${audioTime} s)`);
+    `${label}: playing advanced the clock by ${later.time - started.time} s in 1.2 s`);
+  // The last frame shown is at most a few (slow, on a loaded machine) frame intervals behind the clock.
+  check(clock - later.time >= 0 && clock - later.time < 0.5,
+    `${label}: the shown frame (${later.time} s) follows the clock (${clock} s)`);
   near(later.applied, jsonWeightsAt(json, later.time), tolerance, `${label} playing at ${later.time.toFixed(3)} s`);
 }
 
 // The page at url shows the JSON's weights (within tolerance) on the model of kind expectedModel, playing
-// (unless play is false: the clock does not depend on the format) and at the two frames.
-async function checkViewer(browser, url, json, frames, label, expectedModel, tolerance, play = true) {
+// and at the two frames.
+async function checkViewer(browser, url, json, frames, { label, expectedModel, tolerance, hasAudio }) {
   const page = await browser.newPage({ viewport: { width: 700, height: 800 } });
   const problems = [];
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
@@ -128,12 +132,10 @@ async function checkViewer(browser, url, json, frames, label, expectedModel, tol
   await page.evaluate(() => window.vocalipViewer.ready);
   const state = await page.evaluate(() => window.vocalipViewer.state());
   check(state.model === expectedModel, `${label}: the page shows model ${state.model}`);
-  check(state.hasAudio && Math.abs(state.duration - json.duration) < 1e-3, `${label}: audio and animation loaded (${JSON.stringify(state)})`);
+  check(state.hasAudio === hasAudio && Math.abs(state.duration - json.duration) < 1e-3, `${label}: audio and animation loaded (${JSON.stringify(state)})`);
   check(await page.evaluate(() => document.getElementById('plot').getContext('2d').getImageData(0, 0, 640, 200).data.some((x, i) => i % 4 === 0 && x > 200)),
     `${label}: the weight plot is drawn`);
-
-  // Playing: the frames shown follow the audio's clock, and what the model shows is the JSON at that time.
-  if (play) await checkPlaying(page, json, label, tolerance);
+  await checkPlaying(page, json, label, tolerance);
 
   const face = page.locator('#face');
   const result = {};
@@ -178,19 +180,20 @@ try {
 
   const builtIn = new URL(url);
   builtIn.searchParams.delete('model');
-  await checkViewer(browser, builtIn.href, json, frames, 'builtin', 'builtin', 1e-3);
-  if (url.searchParams.has('model')) await checkViewer(browser, url.href, json, frames, 'vrm', 'vrm', 1e-3);
+  await checkViewer(browser, builtIn.href, json, frames, { label: 'builtin', expectedModel: 'builtin', tolerance: 1e-3, hasAudio: true });
+  if (url.searchParams.has('model'))
+    await checkViewer(browser, url.href, json, frames, { label: 'vrm', expectedModel: 'vrm', tolerance: 1e-3, hasAudio: true });
   else console.log(`no ${vrm}: the VRM head was not checked`);
 
-  // The same animation as a VRM Animation from vocalip animate, given to vocalip view: within the keyframe
-  // reduction's tolerance (0.01) of the JSON.
+  // The same animation as a VRM Animation from vocalip animate, given to vocalip view without the audio (the
+  // page runs on its own clock): within the keyframe reduction's tolerance (0.01) of the JSON.
   const vrma = join(shotsDir, 'hello.vrma');
   const animate = spawnSync(vocalip, ['animate', ...args.slice(0, 3), '-q', '-o', vrma], { encoding: 'utf8' });
   check(animate.status === 0, `vocalip animate -o hello.vrma: ${animate.stderr}`);
-  const vrmaViewer = await startViewer([wav, '--animation', vrma]);
+  const vrmaViewer = await startViewer(['--animation', vrma]);
   try {
     check(new URL(vrmaViewer.url).searchParams.get('animation') === 'animation.vrma', `the .vrma is served: ${vrmaViewer.url}`);
-    await checkViewer(browser, vrmaViewer.url, json, frames, 'vrma', 'builtin', 0.011, false);
+    await checkViewer(browser, vrmaViewer.url, json, frames, { label: 'vrma', expectedModel: 'builtin', tolerance: 0.011, hasAudio: false });
   } finally {
     await vrmaViewer.stop();
   }

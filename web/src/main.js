@@ -27,6 +27,7 @@ const plot = new WeightPlot(document.getElementById('plot'));
 let model = null;
 let animation = null;
 let hasAudio = false;
+let dirty = true;  // something was loaded since the last frame
 // Without audio the animation runs on a clock of its own.
 const silentClock = { start: 0, offset: 0, running: false };
 
@@ -48,12 +49,14 @@ function setModel(next) {
   const { center, height } = model.frame;
   camera.position.set(center.x, center.y, center.z + height / 2 / Math.tan(THREE.MathUtils.degToRad(15)));
   camera.lookAt(center);
+  dirty = true;
 }
 
 function setAnimation(next) {
   animation = next;
   plot.setAnimation(animation);
   playButton.disabled = false;
+  dirty = true;
 }
 
 const ZERO = Object.fromEntries(VOWELS.map((v) => [v, 0]));
@@ -74,8 +77,10 @@ function renderFrame() {
   if (!hasAudio && silentClock.running && animation && t >= animation.duration) pause();
 }
 
+// Draws a frame when the time moved or something was loaded: a paused viewer costs nothing.
 function loop() {
-  renderFrame();
+  if (dirty || currentTime() !== shown.time) renderFrame();
+  dirty = false;
   requestAnimationFrame(loop);
 }
 
