@@ -6,7 +6,7 @@
 // VRM head (examples/vocalip-head.vrm, its expressions) and on the .vrma of the same animation without audio.
 //   node viewer_e2e.mjs VOCALIP_BINARY BUILD_DIR      (exit 77 = skipped: no Chromium or web/node_modules)
 import { spawn, spawnSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -121,9 +121,25 @@ async function checkPlaying(page, json, label, tolerance) {
   near(later.applied, jsonWeightsAt(json, later.time), tolerance, `${label} playing at ${later.time.toFixed(3)} s`);
 }
 
+// Files given in the page's file picker replace what it shows: the VRM head and the JSON (and the audio).
+async function checkFilePicker(page, json, frames) {
+  const jsonFile = join(shotsDir, 'hello.json');
+  writeFileSync(jsonFile, JSON.stringify(json));
+  const files = [jsonFile, wav];
+  if (existsSync(vrm)) files.push(vrm);
+  await page.locator('#files').setInputFiles(files);
+  await page.waitForFunction(() => /^Loaded|error/.test(document.getElementById('status').textContent + document.getElementById('status').className));
+  const status = await page.evaluate(() => document.getElementById('status').textContent);
+  check(status.startsWith('Loaded hello.json, hello.wav'), `file picker: ${status}`);
+  const state = await page.evaluate(() => window.vocalipViewer.state());
+  check(state.hasAudio && state.model === (existsSync(vrm) ? 'vrm' : 'builtin'), `file picker: ${JSON.stringify(state)}`);
+  const shown = await page.evaluate((t) => window.vocalipViewer.seek(t), frames.vowel);
+  near(shown.applied, jsonWeightsAt(json, shown.time), 1e-3, `file picker: vowel frame at ${frames.vowel.toFixed(3)} s`);
+}
+
 // The page at url shows the JSON's weights (within tolerance) on the model of kind expectedModel, playing
-// and at the two frames.
-async function checkViewer(browser, url, json, frames, { label, expectedModel, tolerance, hasAudio }) {
+// and at the two frames; then more(page), if given.
+async function checkViewer(browser, url, json, frames, { label, expectedModel, tolerance, hasAudio, more }) {
   const page = await browser.newPage({ viewport: { width: 700, height: 800 } });
   const problems = [];
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
@@ -150,6 +166,7 @@ async function checkViewer(browser, url, json, frames, { label, expectedModel, t
   check(Math.max(...VOWELS.map((v) => result.pause.applied[v])) < 0.02, `${label}: the pause frame shows ${JSON.stringify(result.pause.applied)}`);
   check(result.vowel.dark > 4 * result.pause.dark + 300,
     `${label}: dark mouth area ${result.vowel.dark} px at the vowel vs ${result.pause.dark} px at the pause`);
+  if (more) await more(page);
   check(problems.length === 0, `${label}: page problems: ${problems.join('; ')}`);
   console.log(`${label}: vowel at ${frames.vowel.toFixed(3)} s (a ${result.vowel.applied.a.toFixed(3)}): ` +
     `${result.vowel.dark} dark px; pause at ${frames.pause.toFixed(3)} s: ${result.pause.dark} dark px`);
@@ -193,7 +210,8 @@ try {
   const vrmaViewer = await startViewer(['--animation', vrma]);
   try {
     check(new URL(vrmaViewer.url).searchParams.get('animation') === 'animation.vrma', `the .vrma is served: ${vrmaViewer.url}`);
-    await checkViewer(browser, vrmaViewer.url, json, frames, { label: 'vrma', expectedModel: 'builtin', tolerance: 0.011, hasAudio: false });
+    await checkViewer(browser, vrmaViewer.url, json, frames, { label: 'vrma', expectedModel: 'builtin', tolerance: 0.011, hasAudio: false,
+      more: (page) => checkFilePicker(page, json, frames) });
   } finally {
     await vrmaViewer.stop();
   }

@@ -37,6 +37,11 @@ function currentTime() {
   return silentClock.offset + (performance.now() - silentClock.start) / 1000;
 }
 
+// The VRM expressions the animation needs and the model lacks: those mouth shapes cannot show.
+function modelNote() {
+  return model?.missing?.length ? ` (the model has no expression ${model.missing.join(', ')})` : '';
+}
+
 function showStatus(text, isError = false) {
   statusLine.textContent = text;
   statusLine.classList.toggle('error', isError);
@@ -151,7 +156,7 @@ async function loadFiles(files) {
     pause();
     for (const file of files) await load(kindOf(file.name), file.name, () => file.arrayBuffer(), URL.createObjectURL(file));
     renderFrame();
-    showStatus(`Loaded ${[...files].map((f) => f.name).join(', ')}`);
+    showStatus(`Loaded ${[...files].map((f) => f.name).join(', ')}${modelNote()}`);
   } catch (e) {
     showStatus(e.message, true);
   }
@@ -165,7 +170,7 @@ async function loadFromUrl() {
     if (url) await load(kind, url, () => fetchBytes(url), url);
   }
   requestAnimationFrame(loop);
-  showStatus(animation ? `${animation.duration.toFixed(2)} s; press Play or click the curves to seek` : statusLine.textContent);
+  showStatus(`${animation ? `${animation.duration.toFixed(2)} s; press Play or click the curves to seek` : statusLine.textContent}${modelNote()}`);
 }
 
 playButton.addEventListener('click', () => ((hasAudio ? audio.paused : !silentClock.running) ? play() : pause()));
