@@ -28,13 +28,14 @@ if(NODE)
   set_tests_properties(viewer_e2e PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
-# Independent readers of the glTF exports in headless Chromium (tests/browser/*.mjs, node + playwright-core
-# from web/node_modules); each skips (exit 77) where Chromium or web/node_modules is missing.
+# Independent readers of the glTF exports (tests/browser/*.mjs, node with web/node_modules): three.js and
+# three-vrm in headless Chromium through playwright-core, and the Khronos glTF Validator; each skips (exit 77)
+# where Chromium or web/node_modules is missing.
 find_program(NODE_PROGRAM node)
 if(NODE_PROGRAM)
   set(VOCALIP_BROWSER_TEST_INPUTS $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR}/examples/vocalip-head.vrm
       ${CMAKE_BINARY_DIR}/examples/hello.wav ${CMAKE_SOURCE_DIR}/examples/hello.txt)
-  foreach(browser_test vrma gltf_apply)
+  foreach(browser_test vrma gltf_apply gltf_validate)
     add_test(NAME browser_${browser_test}
              COMMAND ${NODE_PROGRAM} ${CMAKE_CURRENT_SOURCE_DIR}/browser/${browser_test}_test.mjs ${VOCALIP_BROWSER_TEST_INPUTS})
     set_tests_properties(browser_${browser_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

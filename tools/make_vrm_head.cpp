@@ -113,8 +113,8 @@ std::vector<float> forward_normals(size_t count) {
 Json primitive(Glb& glb, const std::vector<Vec3>& points, const std::vector<float>& normals,
                const std::vector<uint32_t>& indices, size_t material) {
   Json result;
-  result["attributes"] = {{"POSITION", vocalip::append_float_accessor(glb, flat(points), 3, true)},
-                          {"NORMAL", vocalip::append_float_accessor(glb, normals, 3, false)}};
+  result["attributes"] = {{"POSITION", vocalip::append_float_accessor(glb, flat(points), 3, true, true)},
+                          {"NORMAL", vocalip::append_float_accessor(glb, normals, 3, false, true)}};
   result["indices"] = vocalip::append_index_accessor(glb, indices);
   result["material"] = material;
   result["mode"] = 4;  // triangles
@@ -170,9 +170,9 @@ Json mouth_mesh(Glb& glb, size_t inside_material, size_t lip_material) {
   for (const MouthShape& vowel : kVowels) {
     const MouthVertices shape = mouth(vowel);
     inside["targets"].push_back(
-        {{"POSITION", vocalip::append_float_accessor(glb, difference(inside_points(shape), inside_points(rest)), 3, true)}});
+        {{"POSITION", vocalip::append_float_accessor(glb, difference(inside_points(shape), inside_points(rest)), 3, true, true)}});
     lips["targets"].push_back(
-        {{"POSITION", vocalip::append_float_accessor(glb, difference(lip_points(shape), lip_points(rest)), 3, true)}});
+        {{"POSITION", vocalip::append_float_accessor(glb, difference(lip_points(shape), lip_points(rest)), 3, true, true)}});
     names.push_back(vowel.name);
   }
   return {{"name", "Mouth"},

@@ -22,6 +22,7 @@ constexpr uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
 constexpr uint32_t kBinChunk = 0x004E4942;   // "BIN\0"
 constexpr size_t kHeaderBytes = 12, kChunkHeaderBytes = 8;
 constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;  // glTF component types
+constexpr int kNoTarget = 0, kArrayBuffer = 34962, kElementArrayBuffer = 34963;  // bufferView targets
 
 uint32_t u32_at(std::string_view bytes, size_t offset) {
   uint32_t value;
@@ -56,14 +57,15 @@ void prepare_bin_buffer(Glb& glb) {
   glb.bin.resize(padded(glb.bin.size()), '\0');
 }
 
-// A bufferView over new bytes (without the optional "target": loaders infer it from use).
-size_t append_view(Glb& glb, const void* data, size_t bytes) {
+// A bufferView over new bytes, with a target for vertex data (animation data has none).
+size_t append_view(Glb& glb, const void* data, size_t bytes, int target) {
   prepare_bin_buffer(glb);
   const size_t offset = glb.bin.size();
   glb.bin.append(static_cast<const char*>(data), bytes);
   glb.json["buffers"][0]["byteLength"] = glb.bin.size();
-  return append_element(glb.json, "bufferViews",
-                        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+  nlohmann::ordered_json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+  if (target != kNoTarget) view["target"] = target;
+  return append_element(glb.json, "bufferViews", std::move(view));
 }
 
 }  // namespace
@@ -151,11 +153,12 @@ std::string glb_bytes(const Glb& glb) {
   return out;
 }
 
-size_t append_float_accessor(Glb& glb, const std::vector<float>& values, int components, bool with_bounds) {
+size_t append_float_accessor(Glb& glb, const std::vector<float>& values, int components, bool with_bounds,
+                             bool vertex_data) {
   const char* type = type_of(components);
   if (values.empty() || values.size() % size_t(components) != 0)
     throw Error("internal: an accessor needs whole elements");
-  const size_t view = append_view(glb, values.data(), values.size() * sizeof(float));
+  const size_t view = append_view(glb, values.data(), values.size() * sizeof(float), vertex_data ? kArrayBuffer : kNoTarget);
   nlohmann::ordered_json accessor = {
       {"bufferView", view}, {"componentType", kFloat}, {"count", values.size() / size_t(components)}, {"type", type}};
   if (with_bounds) {
@@ -175,10 +178,10 @@ size_t append_index_accessor(Glb& glb, const std::vector<uint32_t>& indices) {
   const bool wide = *std::max_element(indices.begin(), indices.end()) > 0xFFFF;
   size_t view;
   if (wide) {
-    view = append_view(glb, indices.data(), indices.size() * 4);
+    view = append_view(glb, indices.data(), indices.size() * 4, kElementArrayBuffer);
   } else {
     std::vector<uint16_t> narrow(indices.begin(), indices.end());
-    view = append_view(glb, narrow.data(), narrow.size() * 2);
+    view = append_view(glb, narrow.data(), narrow.size() * 2, kElementArrayBuffer);
   }
   return append_element(glb.json, "accessors",
                         {{"bufferView", view},

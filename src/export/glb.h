@@ -27,10 +27,12 @@ void check_appendable(const Glb& glb);
 
 // Appends values (float32, little-endian) to buffer 0 as a new bufferView and accessor of `components`
 // floats an element (1 SCALAR, 3 VEC3, 4 VEC4); with_bounds adds the min and max glTF requires of animation
-// inputs and vertex positions. Creates buffer 0 if there is none. Returns the accessor's index.
-size_t append_float_accessor(Glb& glb, const std::vector<float>& values, int components, bool with_bounds);
+// inputs and vertex positions; vertex_data marks the bufferView as vertex attributes (ARRAY_BUFFER), which
+// loaders otherwise infer. Creates buffer 0 if there is none. Returns the accessor's index.
+size_t append_float_accessor(Glb& glb, const std::vector<float>& values, int components, bool with_bounds,
+                             bool vertex_data = false);
 
-// Appends uint16 (or uint32 when an index exceeds 65535) vertex indices as an element-array accessor.
+// Appends uint16 (or uint32 when an index exceeds 65535) vertex indices as an ELEMENT_ARRAY_BUFFER accessor.
 size_t append_index_accessor(Glb& glb, const std::vector<uint32_t>& indices);
 
 // Index of a new element appended to the array json[key] (created if absent).
