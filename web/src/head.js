@@ -12,6 +12,7 @@ import { VOWELS, PRESETS } from './animation.js';
 const HX = 0.8, HY = 1.0, HZ = 0.82;
 const MOUTH_Y = -0.46;
 const SEGMENTS = 48;
+const RINGS = 6;
 const LIP = 0.045;  // lip thickness around the opening
 // Mouth openings (half width, half height, forward protrusion): closed at rest, then one per vowel.
 const CLOSED = { w: 0.26, h: 0.008, p: 0 };
@@ -27,18 +28,21 @@ function surfaceZ(x, y) {
   return HZ * Math.sqrt(Math.max(0, 1 - (x * x) / (HX * HX) - (y * y) / (HY * HY)));
 }
 
-// Positions of the mouth for one opening: a dark inner disc (centre + rim) and the lip ring around it.
+// Positions of the mouth for one opening: a dark inner disc (a centre and RINGS rings, each on the curved
+// face, so that no skin shows through it) and the lip ring around it.
 function mouthPositions({ w, h, p }) {
   const out = [];
   const push = (x, y, lift) => out.push(x, MOUTH_Y + y, surfaceZ(x, MOUTH_Y + y) + lift);
-  push(0, 0, 0.004 - 0.05 * p);  // the inner disc sits back: it is the inside of the mouth
+  const centreLift = 0.004 - 0.05 * p;  // the inside of the mouth sits back, more so when the lips push forward
+  push(0, 0, centreLift);
+  for (let r = 1; r <= RINGS; r++)
+    for (let s = 0; s < SEGMENTS; s++) {
+      const a = (2 * Math.PI * s) / SEGMENTS, f = r / RINGS;
+      push(f * w * Math.cos(a), f * h * Math.sin(a), centreLift + f * (0.006 + p - centreLift));
+    }
   for (let s = 0; s < SEGMENTS; s++) {
     const a = (2 * Math.PI * s) / SEGMENTS;
-    push(w * Math.cos(a), h * Math.sin(a), 0.006 + p);
-  }
-  for (let s = 0; s < SEGMENTS; s++) {
-    const a = (2 * Math.PI * s) / SEGMENTS;
-    push(w * Math.cos(a), h * Math.sin(a), 0.012 + p);                 // lip, inner edge
+    push(w * Math.cos(a), h * Math.sin(a), 0.012 + p);                        // lip, inner edge
     push((w + LIP) * Math.cos(a), (h + LIP) * Math.sin(a), 0.008 + p * 0.6);  // lip, outer edge
   }
   return new THREE.Float32BufferAttribute(out, 3);
@@ -48,16 +52,23 @@ function mouthGeometry() {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', mouthPositions(CLOSED));
   const index = [];
-  for (let s = 0; s < SEGMENTS; s++) index.push(0, 1 + s, 1 + ((s + 1) % SEGMENTS));
-  const ring = 1 + SEGMENTS;
+  const next = (s) => (s + 1) % SEGMENTS;
+  for (let s = 0; s < SEGMENTS; s++) index.push(0, 1 + s, 1 + next(s));
+  for (let r = 1; r < RINGS; r++) {
+    const inner = 1 + (r - 1) * SEGMENTS, outer = inner + SEGMENTS;
+    for (let s = 0; s < SEGMENTS; s++)
+      index.push(inner + s, outer + s, outer + next(s), inner + s, outer + next(s), inner + next(s));
+  }
+  const disc = index.length;
+  const lips = 1 + RINGS * SEGMENTS;
   for (let s = 0; s < SEGMENTS; s++) {
-    const i0 = ring + 2 * s, o0 = i0 + 1;
-    const i1 = ring + 2 * ((s + 1) % SEGMENTS), o1 = i1 + 1;
+    const i0 = lips + 2 * s, o0 = i0 + 1;
+    const i1 = lips + 2 * next(s), o1 = i1 + 1;
     index.push(i0, o0, o1, i0, o1, i1);
   }
   geometry.setIndex(index);
-  geometry.addGroup(0, 3 * SEGMENTS, 0);
-  geometry.addGroup(3 * SEGMENTS, 6 * SEGMENTS, 1);
+  geometry.addGroup(0, disc, 0);
+  geometry.addGroup(disc, index.length - disc, 1);
   geometry.morphAttributes.position = VOWELS.map((v) => mouthPositions(SHAPES[v]));
   geometry.computeVertexNormals();
   return geometry;
