@@ -166,6 +166,8 @@ TEST(View, RefusesBadInputsBeforeServing) {
   write_file(dir / "fake.vrma", "not a glTF");
   expect_one_line_error(run_cli("view --animation " + quoted(dir / "fake.vrma") + " --no-open"), "is not a VRM Animation");
   expect_one_line_error(run_cli("view --animation " + quoted(dir / "nope.json") + " --no-open"), "cannot read animation");
+  fs::create_directory(dir / "folder.wav");
+  expect_one_line_error(run_cli("view " + quoted(dir / "folder.wav") + " --animation " + quoted(animation) + " --no-open"), "cannot read audio");
   write_file(dir / "fake.vrm", "glTF but not really");
   expect_one_line_error(run_cli("view --animation " + quoted(animation) + " --model-vrm " + quoted(dir / "fake.vrm") + " --no-open"),
                         "is not a VRM model");

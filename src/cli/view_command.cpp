@@ -55,7 +55,7 @@ const std::map<std::string, std::string> kAudioTypes = {
 
 std::string read_whole(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + what + " '" + path + "'; check the path");
+  if (!in || !fs::is_regular_file(path)) throw Error("cannot read " + what + " '" + path + "'; check the path");
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();
