@@ -45,8 +45,8 @@ fs::path animation_file(const TempDir& dir) {
 // `vocalip view ARGS` running in the background: its URL (the first line it prints) and how it ends.
 class RunningView {
  public:
-  explicit RunningView(const std::string& args) {
-    const std::string command = std::string("echo $$; exec '") + VOCALIP_CLI_PATH + "' view " + args + " --no-open -q";
+  explicit RunningView(const std::string& args, const fs::path& vocalip = VOCALIP_CLI_PATH) {
+    const std::string command = "echo $$; exec " + quoted(vocalip) + " view " + args + " --no-open -q";
     pipe_ = popen(command.c_str(), "r");
     pid_ = std::stoi(line());
     url_ = line();
@@ -178,6 +178,25 @@ TEST(View, RefusesBadInputsBeforeServing) {
   CommandResult both = run_cli("view --animation " + quoted(animation) + " --text hello --no-open");
   EXPECT_NE(both.exit_code, 0);
   EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+}
+
+TEST(View, FindsTheViewerOfAnInstalledLayout) {
+  // bin/vocalip with share/vocalip/web beside it, as cmake --install lays them out; the marker shows which
+  // copy of the viewer is served.
+  TempDir dir;
+  const fs::path animation = animation_file(dir);
+  fs::create_directories(dir / "prefix/bin");
+  fs::copy_file(VOCALIP_CLI_PATH, dir / "prefix/bin/vocalip");
+  const fs::path installed = dir / "prefix/share/vocalip/web";
+  fs::create_directories(installed);
+  fs::copy(fs::path(VOCALIP_BUILD_DIR) / "web", installed, fs::copy_options::recursive);
+  write_file(installed / "index.html", read_file(installed / "index.html") + "<!-- installed copy -->\n");
+  RunningView view("--animation " + quoted(animation), dir / "prefix/bin/vocalip");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(view.url(), match, std::regex(R"(127\.0\.0\.1:(\d+)/)"))) << view.url();
+  auto page = httplib::Client("127.0.0.1", std::stoi(match[1])).Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_NE(page->body.find("<!-- installed copy -->"), std::string::npos);
 }
 
 TEST(View, SaysWhenTheViewerFilesAreMissing) {
