@@ -287,12 +287,34 @@ namespace vocalip {
 namespace {
 
 TEST(EspeakInput, ControlCharactersAndBrokenUtf8BecomeSpacesOfTheSameLength) {
-  EXPECT_EQ(espeak::printable_utf8("caf\xC3\xA9 ok"), "caf\xC3\xA9 ok");      // é kept
-  EXPECT_EQ(espeak::printable_utf8("a\x01" "b\r\x0b" "c\x7f"), "a b  c ");     // controls
-  EXPECT_EQ(espeak::printable_utf8("x\xE7\x87y"), "x  y");                    // truncated sequence
-  EXPECT_EQ(espeak::printable_utf8("\xC0\xAF"), "  ");                        // overlong '/'
-  EXPECT_EQ(espeak::printable_utf8("\xED\xA0\x80"), "   ");                   // a surrogate
-  EXPECT_EQ(espeak::printable_utf8(std::string("n\0t", 3)), "n t");
+  EXPECT_EQ(espeak::readable_text("caf\xC3\xA9 ok"), "caf\xC3\xA9 ok");      // é kept
+  EXPECT_EQ(espeak::readable_text("a\x01" "b\r\x0b" "c\x7f"), "a b  c ");     // controls
+  EXPECT_EQ(espeak::readable_text("x\xE7\x87y"), "x  y");                    // truncated sequence
+  EXPECT_EQ(espeak::readable_text("\xC0\xAF"), "  ");                        // overlong '/'
+  EXPECT_EQ(espeak::readable_text("\xED\xA0\x80"), "   ");                   // a surrogate
+  EXPECT_EQ(espeak::readable_text(std::string("n\0t", 3)), "n t");
+}
+
+TEST(EspeakInput, LettersOfOtherScriptsBecomeOneSpaceEach) {
+  EXPECT_EQ(espeak::readable_text("na\u00EFve \u0153uvre \u1EBF"), "na\u00EFve \u0153uvre \u1EBF");  // Latin kept
+  EXPECT_EQ(espeak::readable_text("5 \u20AC, \u2014 \u2122"), "5 \u20AC, \u2014 \u2122");  // symbols kept
+  EXPECT_EQ(espeak::readable_text("a\u11F8b"), "a b");                      // Hangul jamo
+  EXPECT_EQ(espeak::readable_text("\u041C\u0438\u0440 \u6F22"), "     ");  // Cyrillic, Han
+}
+
+// fuzz/findings/english_espeak_heap_use_after_free, minimised by libFuzzer to one old Hangul final consonant:
+// espeak-ng 1.51 switches to its Korean translator for it, finds no reading, falls back to English for the
+// character's name and on switching back reads the Korean dictionary it has just freed. AddressSanitizer
+// reports that in the sanitizer build (scripts/sanitize.sh); the front end must never hand it such letters.
+TEST(EspeakInput, LettersEspeakWouldReadInAnotherLanguageNeverReachIt) {
+  for (const char* text : {"\u11F8", "\u11F9", "\u11FF", "\u041C\u0438\u0440"})
+    EXPECT_THROW(front_end().read(text), Error) << text;  // no English word in it
+  const Transcript mixed = front_end().read("ok \u11F8 zorgleflap");
+  ASSERT_EQ(mixed.words.size(), 2u);
+  EXPECT_EQ(mixed.words[1].text, "zorgleflap");
+  const std::string finding =
+      testing::read_file(std::filesystem::path(VOCALIP_SOURCE_DIR) / "fuzz/findings/english_espeak_heap_use_after_free");
+  EXPECT_EQ(testing::error_of([&] { front_end().read(finding); }), "") << "it holds the word 'nt'";
 }
 
 }  // namespace

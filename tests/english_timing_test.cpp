@@ -185,6 +185,16 @@ TEST(EnglishTiming, IsThreadSafe) {
   EXPECT_EQ(mismatches, std::vector<int>(4, 0));
 }
 
+// espeak-ng speaks the text as given; a letter it would read with another language's translator (an old
+// Hangul final consonant, fuzz/findings/english_espeak_heap_use_after_free) must not reach it.
+TEST(EnglishTiming, LettersOfOtherScriptsInTheTextAreLeftOut) {
+  const std::string text = "hello \u11F8 world";
+  Transcript transcript = front_end().read(text);
+  Timeline timeline = english_timeline_from_text(text, transcript);
+  expect_well_formed(timeline);
+  EXPECT_EQ(spoken_phones(timeline), transcript_phones(transcript));
+}
+
 TEST(EnglishTiming, RejectsTranscriptsWithoutPhones) {
   EXPECT_THROW(english_timeline_from_text("hello", Transcript{}), Error);
   Transcript foreign{Language::English, {{"konnichiwa", {"k", "o", "N"}}}};

@@ -65,6 +65,13 @@ class Library {
   std::string voice_;
 };
 
+// Latin letters (with their IPA and modifier letters and combining accents), Latin Extended Additional,
+// and the symbol blocks from General Punctuation to Miscellaneous Symbols and Arrows (no letters of any
+// script): what the English voice reads without switching language.
+bool is_english_readable(char32_t code) {
+  return code < 0x370 || (code >= 0x1E00 && code <= 0x1EFF) || (code >= 0x2000 && code <= 0x2BFF);
+}
+
 bool is_stress_mark(char c) { return c == '\'' || c == ',' || c == '%' || c == '='; }
 
 // Splits espeak_TextToPhonemes output (words separated by spaces, phonemes by kPhonemeSeparator).
@@ -87,7 +94,7 @@ void append_mnemonics(std::string_view output, std::vector<std::string>& mnemoni
 
 bool is_pause(std::string_view mnemonic) { return !mnemonic.empty() && mnemonic.front() == '_'; }
 
-std::string printable_utf8(std::string_view text) {
+std::string readable_text(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (size_t i = 0; i < text.size();) {
@@ -104,7 +111,7 @@ std::string printable_utf8(std::string_view text) {
     static constexpr char32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
     valid = valid && code >= kSmallest[length] && code <= 0x10FFFF && !(code >= 0xD800 && code <= 0xDFFF);
     const bool control = code < 0x20 || (code >= 0x7F && code <= 0x9F);
-    if (valid && !control)
+    if (valid && !control && is_english_readable(code))
       out.append(text.substr(i, length));
     else
       out.push_back(' ');
@@ -114,7 +121,7 @@ std::string printable_utf8(std::string_view text) {
 }
 
 std::vector<std::string> text_to_phonemes(std::string_view text, std::string_view voice) {
-  std::string terminated = printable_utf8(text);
+  std::string terminated = readable_text(text);
   auto lock = Library::instance().use(voice);
   std::vector<std::string> mnemonics;
   // espeak_TextToPhonemes translates one clause per call and advances the pointer; null at the end.
@@ -128,7 +135,7 @@ std::vector<std::string> text_to_phonemes(std::string_view text, std::string_vie
 }
 
 Speech speak(std::string_view text, std::string_view voice) {
-  std::string terminated = printable_utf8(text);
+  std::string terminated = readable_text(text);
   auto lock = Library::instance().use(voice);
   Speech speech;
   espeak_ERROR result = espeak_Synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0,

@@ -15,11 +15,13 @@ bool is_pause(std::string_view mnemonic);
 // The phonemes of the text as the voice would read it, in order (pauses left out).
 std::vector<std::string> text_to_phonemes(std::string_view text, std::string_view voice);
 
-// The text with every control character and every byte that is not part of valid UTF-8 replaced by a space
-// (same length, so text positions in espeak's events still match): espeak-ng is handed printable UTF-8 only.
-// Note: fuzz/findings/english_espeak_heap_use_after_free still makes espeak-ng 1.51 read freed memory after
-// this cleaning; its cause inside espeak-ng is not known yet.
-std::string printable_utf8(std::string_view text);
+// The text as espeak-ng may read it: Latin script, digits, punctuation and symbols. Each control character,
+// byte that is not part of valid UTF-8 (same length, so text positions in espeak's events still match) and
+// letter of another script (one space for the whole character) becomes a space. Letters of other scripts
+// make espeak-ng switch to another language's translator, and espeak-ng 1.51 then reads freed memory for a
+// character that language cannot name (fuzz/findings/english_espeak_heap_use_after_free: a lone U+11F8, an
+// old Hangul final consonant); the English voice cannot read them as English anyway.
+std::string readable_text(std::string_view text);
 
 struct PhonemeEvent {
   std::string mnemonic;
