@@ -7,8 +7,10 @@
 #include <cstring>
 #include <iostream>
 #include <numbers>
+#include <random>
 #include <sstream>
 
+#include "core/error.h"
 #include "export/exporter.h"
 #include "export/gltf_apply.h"
 #include "export/keyframes.h"
@@ -304,6 +306,38 @@ TEST(GltfApply, FilesThatAreNotGlbAreRefused) {
   version_one.json["asset"]["version"] = "1.0";
   EXPECT_NE(error_of([&] { animatable_model(glb_bytes(version_one), "old.glb", {}); }).find("not a glTF 2.0 asset"),
             std::string::npos);
+}
+
+TEST(GltfApply, DamagedModelsGiveErrorsNotCrashes) {
+  // Byte flips, cut files and JSON with wrong types, each either read (and animated) or refused with Error.
+  const std::string glb = model_with_morphs({"A", "I", "U", "E", "O"});
+  const Animation animation = speech_like(1.0, 30);
+  std::mt19937 random(5);
+  size_t refused = 0, cases = 0;
+  auto attempt = [&](const std::string& bytes) {
+    ++cases;
+    try {
+      AnimatableModel rig = animatable_model(bytes, "damaged.glb", {});
+      animated_model_bytes(rig, animation, kTolerance);
+    } catch (const Error&) {
+      ++refused;
+    }
+  };
+  for (int n = 0; n < 3000; ++n) {
+    std::string bytes = glb;
+    for (int flips = 1 + int(random() % 4); flips > 0; --flips) bytes[random() % bytes.size()] = char(random());
+    attempt(bytes);
+    attempt(glb.substr(0, random() % glb.size()));
+  }
+  Glb parsed = parse_glb(glb, "model.glb");
+  for (const char* key : {"buffers", "bufferViews", "accessors", "meshes", "nodes", "animations", "extensions"})
+    for (const nlohmann::ordered_json& wrong : {nlohmann::ordered_json(7), nlohmann::ordered_json("x"),
+                                                nlohmann::ordered_json::array({7}), nlohmann::ordered_json::object()}) {
+      Glb changed = parsed;
+      changed.json[key] = wrong;
+      attempt(glb_bytes(changed));
+    }
+  EXPECT_GT(refused, cases / 4) << "most damage is noticed";
 }
 
 TEST(GltfApplyCli, JapanesePathsAndMorphNames) {

@@ -74,7 +74,9 @@ void check_appendable(const Glb& glb) {
   auto buffers = glb.json.find("buffers");
   if (buffers == glb.json.end()) return;
   if (!buffers->is_array()) throw Error("the glTF property 'buffers' is not an array");
-  if (!buffers->empty() && (*buffers)[0].is_object() && (*buffers)[0].contains("uri"))
+  if (buffers->empty()) return;
+  if (!(*buffers)[0].is_object()) throw Error("the glTF buffer 0 is not an object");
+  if ((*buffers)[0].contains("uri"))
     throw Error("the model keeps its data outside the GLB (buffer 0 has a uri); re-export it as one self-contained .glb");
 }
 
