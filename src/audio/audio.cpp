@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/input_limits.h"
 
 namespace vocalip {
 namespace {
@@ -129,6 +130,24 @@ SoundFile open_sound_file(const std::filesystem::path& path, SF_INFO& info) {
   return file;
 }
 
+Error too_long(const std::filesystem::path& path) {
+  return Error("audio is longer than " + std::to_string(int(limits::kMediaSeconds / 3600)) + " hours, the most vocalip reads: " +
+               quoted(path) + "; split the recording");
+}
+
+// Before decoding: what the header declares must lie within the limits (core/input_limits.h).
+void check_declared_size(const SF_INFO& info, const std::filesystem::path& path) {
+  if (info.samplerate < limits::kAudioMinRate || info.samplerate > limits::kAudioMaxRate)
+    throw Error("audio sample rate " + std::to_string(info.samplerate) + " Hz is outside " +
+                std::to_string(limits::kAudioMinRate) + "-" + std::to_string(limits::kAudioMaxRate) +
+                " Hz: " + quoted(path) + "; the file is damaged or not speech audio");
+  if (info.frames <= 0 || info.frames == SF_COUNT_MAX) return;  // unknown length: checked while decoding
+  if (double(info.frames) / info.samplerate > limits::kMediaSeconds) throw too_long(path);
+  if (double(info.frames) * info.channels * sizeof(float) > double(limits::kAudioDeclaredBytes))
+    throw Error("audio file declares more than " + limits::size_text(limits::kAudioDeclaredBytes) +
+                " of samples: " + quoted(path) + "; split the recording or mix it down to fewer channels");
+}
+
 void check_usable(const Audio& audio, const std::filesystem::path& path) {
   if (audio.samples.empty()) throw Error("audio file is empty (no samples): " + quoted(path));
   if (audio.duration() < kShortestDuration)
@@ -146,21 +165,27 @@ Audio load_audio(const std::filesystem::path& path) {
   if (info.frames == 0) throw Error("audio file is empty (no samples): " + quoted(path));
   if (info.channels < 1 || info.samplerate < 1)
     throw Error("audio file has no channels or no sample rate: " + quoted(path));
+  check_declared_size(info, path);
 
   Audio audio;
-  // frames can be unknown (SF_COUNT_MAX) for streamed formats: reserve only for a plausible count.
-  if (info.frames > 0 && info.frames < (sf_count_t(1) << 34))
-    audio.samples.reserve(size_t(double(info.frames) * kAlignSampleRate / info.samplerate) + 64);
+  // frames can be unknown (SF_COUNT_MAX) for streamed formats: reserve only for a count within the limits.
+  const double declared_seconds = double(info.frames) / info.samplerate;
+  if (info.frames > 0 && declared_seconds <= limits::kMediaSeconds)
+    audio.samples.reserve(size_t(declared_seconds * kAlignSampleRate) + 64);
   StreamingResampler resampler(info.samplerate, kAlignSampleRate);
-  std::vector<float> interleaved(size_t(kReadBlockFrames) * info.channels);
+  // A block of about kReadBlockFrames mono frames whatever the channel count, so the buffer stays small.
+  const sf_count_t block_frames = std::max<sf_count_t>(256, kReadBlockFrames / info.channels);
+  std::vector<float> interleaved(size_t(block_frames) * info.channels);
   std::vector<float> mono;
-  // Read until the reader returns nothing: some decoders return short blocks before the end.
+  // Read until the reader returns nothing: some decoders return short blocks before the end. The header's
+  // frame count is not trusted: decoding stops with an Error once the audio passes the length limit.
   while (true) {
-    sf_count_t frames = sf_readf_float(file.get(), interleaved.data(), kReadBlockFrames);
+    sf_count_t frames = sf_readf_float(file.get(), interleaved.data(), block_frames);
     if (frames < 0) throw Error("cannot read audio file " + quoted(path) + ": " + sf_strerror(file.get()));
     if (frames == 0) break;
     downmix(std::span(interleaved.data(), size_t(frames) * info.channels), info.channels, mono);
     resampler.push(mono, false, audio.samples);
+    if (audio.duration() > limits::kMediaSeconds) throw too_long(path);
   }
   resampler.push({}, true, audio.samples);
   clamp_to_full_scale(audio.samples);

@@ -17,7 +17,9 @@ struct Audio {
 // Reads an audio file and converts it to 16 kHz mono: channels are averaged, other rates resampled
 // (libsamplerate, medium-quality sinc, flat to 7.2 kHz). Read and resampled block by block, so time and
 // memory are linear in the length; 16 kHz input passes through unchanged. Throws Error with a one-line
-// message naming the path for: missing file, not audio, empty, shorter than 0.1 s, silent (peak < 1e-4).
+// message naming the path for: missing file, not audio, empty, shorter than 0.1 s, silent (peak < 1e-4), and
+// beyond the limits of core/input_limits.h (checked on the header before decoding, and on the length while
+// decoding): longer than 4 hours, a sample rate outside 1-768 kHz, more than 32 GB of declared samples.
 Audio load_audio(const std::filesystem::path& path);
 
 // Downmixes interleaved samples (channels >= 1) to mono and resamples to target_rate (libsamplerate).

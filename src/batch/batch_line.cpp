@@ -3,10 +3,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "audio/audio.h"
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "export/exporter.h"
 #include "model/model_file.h"
 #include "synth/synthesize.h"
@@ -25,6 +25,17 @@ class Fnv1a {
     add(std::to_string(bytes.size()) + ":");
     add(bytes);
   }
+  // The same as add_field of the file's bytes, read block by block: a long recording is never held whole.
+  void add_file_field(const std::filesystem::path& path, const char* what) {
+    std::ifstream in(path, std::ios::binary);
+    std::error_code error;
+    const auto size = std::filesystem::file_size(path, error);
+    if (!in || error) throw Error("cannot read " + std::string(what) + " '" + path.string() + "'; check the path");
+    add(std::to_string(size) + ":");
+    char block[65536];
+    while (in.read(block, sizeof block) || in.gcount() > 0) add(std::string_view(block, size_t(in.gcount())));
+    if (in.bad()) throw Error("cannot read " + std::string(what) + " '" + path.string() + "' (read error)");
+  }
   std::string hex() const {
     char text[17];
     std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash_));
@@ -35,16 +46,9 @@ class Fnv1a {
   uint64_t hash_ = 0xcbf29ce484222325ull;
 };
 
-std::string read_bytes(const std::filesystem::path& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read " + std::string(what) + " '" + path.string() + "'; check the path");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 std::string line_text(const BatchLine& line) {
-  return line.text_file.empty() ? line.text : read_bytes(line.text_file, "text file");
+  return line.text_file.empty() ? line.text
+                                : limits::read_limited_file(line.text_file, limits::kTranscriptBytes, "text file");
 }
 
 }  // namespace
@@ -68,7 +72,10 @@ std::string line_content_hash(const BatchLine& line, const BatchResources& resou
   hash.add_field(resources.model_identity());
   hash.add_field(std::to_string(resources.fps()));
   hash.add_field(line.audio.empty() ? "" : std::filesystem::absolute(line.audio).string());
-  hash.add_field(line.audio.empty() ? "" : read_bytes(line.audio, "audio file"));
+  if (line.audio.empty())
+    hash.add_field("");
+  else
+    hash.add_file_field(line.audio, "audio file");
   hash.add_field(line_text(line));
   hash.add_field(line.lang);
   hash.add_field(line.format);

@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "export/exporter.h"
 
 namespace vocalip {
@@ -91,25 +90,45 @@ class ManifestBuilder {
 struct CsvRecord {
   int line_number = 0;
   std::vector<std::string> fields;
+  bool too_long = false;  // more than limits::kManifestLineBytes: its fields are cut short, the line is invalid
 };
+
+std::string too_many_lines() {
+  return "the manifest has more than " + std::to_string(limits::kManifestLines) +
+         " lines, the most one batch takes; split it into several manifests";
+}
+
+std::string too_long_line() {
+  return "the line is longer than " + limits::size_text(limits::kManifestLineBytes) +
+         "; give long transcripts as text_file";
+}
 
 std::vector<CsvRecord> csv_records(std::string_view text) {
   if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // a BOM, as spreadsheet programs write
   std::vector<CsvRecord> records;
-  CsvRecord record{1, {}};
+  CsvRecord record{1, {}, false};
   std::string field;
   bool quoted = false, field_started = false;
   int line_number = 1;
-  auto end_record = [&] {
+  size_t record_start = 0;
+  auto end_record = [&](size_t next_start) {
     if (field_started || !record.fields.empty()) {
-      record.fields.push_back(std::move(field));
+      if (!record.too_long) record.fields.push_back(std::move(field));
       records.push_back(std::move(record));
     }
     field.clear();
     field_started = false;
-    record = {line_number, {}};
+    record = {line_number, {}, false};
+    record_start = next_start;
+    if (records.size() > limits::kManifestLines) throw Error(too_many_lines());
   };
   for (size_t i = 0; i < text.size(); ++i) {
+    if (i - record_start > limits::kManifestLineBytes && !record.too_long) {
+      record.too_long = true;
+      record.fields.clear();
+      field.clear();
+    }
+    if (record.too_long) field.clear();  // only the end of the record is still to be found
     char c = text[i];
     if (quoted) {
       if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
@@ -124,29 +143,25 @@ std::vector<CsvRecord> csv_records(std::string_view text) {
     } else if (c == '"') {
       quoted = field_started = true;
     } else if (c == ',') {
-      record.fields.push_back(std::move(field));
+      if (!record.too_long) record.fields.push_back(std::move(field));
       field.clear();
       field_started = true;
     } else if (c == '\n' || c == '\r') {
       if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
       ++line_number;
-      end_record();
+      end_record(i + 1);
     } else {
       field += c;
       field_started = true;
     }
   }
   if (quoted) throw Error("manifest line " + std::to_string(record.line_number) + ": a quoted field is not closed");
-  end_record();
+  end_record(text.size());
   return records;
 }
 
 std::string read_whole_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read manifest '" + path.string() + "'; check the path");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  return limits::read_limited_file(path, limits::kManifestBytes, "manifest");
 }
 
 Manifest read_folder(const std::filesystem::path& folder, const std::filesystem::path& output_dir) {
@@ -156,6 +171,9 @@ Manifest read_folder(const std::filesystem::path& folder, const std::filesystem:
     std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
     if (entry.is_regular_file() && std::find(kAudioExtensions.begin(), kAudioExtensions.end(), extension) != kAudioExtensions.end())
       audio_files.push_back(entry.path());
+    if (audio_files.size() > limits::kManifestLines)
+      throw Error("the folder holds more than " + std::to_string(limits::kManifestLines) +
+                  " audio files, the most one batch takes; split it into several folders");
   }
   std::sort(audio_files.begin(), audio_files.end());
   const std::filesystem::path outputs = output_dir.empty() ? folder : output_dir;
@@ -182,6 +200,7 @@ Manifest read_folder(const std::filesystem::path& folder, const std::filesystem:
 Manifest parse_csv_manifest(std::string_view text, const std::filesystem::path& base_dir) {
   std::vector<CsvRecord> records = csv_records(text);
   if (records.empty()) throw Error("the manifest is empty; its first line is the header, e.g. audio,text,output");
+  if (records.front().too_long) throw Error("manifest header: " + too_long_line());
   const std::vector<std::string>& header = records.front().fields;
   for (const std::string& name : header)
     if (!is_column(name))
@@ -191,6 +210,10 @@ Manifest parse_csv_manifest(std::string_view text, const std::filesystem::path& 
   ManifestBuilder builder(base_dir);
   for (size_t r = 1; r < records.size(); ++r) {
     const CsvRecord& record = records[r];
+    if (record.too_long) {
+      builder.invalid(record.line_number, "", too_long_line());
+      continue;
+    }
     if (record.fields.size() != header.size()) {
       builder.invalid(record.line_number, "", std::to_string(record.fields.size()) + " fields where the header has " +
                                                   std::to_string(header.size()) + "; quote fields that hold commas");
@@ -212,8 +235,12 @@ Manifest parse_json_lines_manifest(std::string_view text, const std::filesystem:
     if (end == std::string_view::npos) end = text.size();
     std::string_view line = text.substr(start, end - start);
     start = end + 1;
-    ++line_number;
+    if (size_t(++line_number) > limits::kManifestLines) throw Error(too_many_lines());
     if (is_blank(line)) continue;
+    if (line.size() > limits::kManifestLineBytes) {
+      builder.invalid(line_number, "", too_long_line());
+      continue;
+    }
     nlohmann::json object = nlohmann::json::parse(line, nullptr, false);
     if (!object.is_object()) {
       builder.invalid(line_number, "", "not a JSON object");

@@ -1,12 +1,11 @@
 #include "capture/labelled_track.h"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "labels/labels.h"
 
 namespace vocalip {
@@ -100,11 +99,7 @@ LabelledLipTrack parse_labelled_track(std::string_view text, std::string_view so
 }
 
 LabelledLipTrack read_labelled_track(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read lip track '" + path.string() + "'; check the path");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_labelled_track(buffer.str(), path.string());
+  return parse_labelled_track(limits::read_limited_file(path, limits::kLipTrackBytes, "lip track"), path.string());
 }
 
 void write_labelled_track(const LabelledLipTrack& track, const std::filesystem::path& path) {

@@ -2,12 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/input_limits.h"
 
 namespace vocalip {
 namespace {
@@ -213,11 +212,7 @@ LipTrackFormat detect_lip_track_format(std::string_view text) {
 }
 
 LipTrack read_lip_track(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read lip track '" + path.string() + "'; check the path");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = limits::read_limited_file(path, limits::kLipTrackBytes, "lip track");
   const std::string name = path.string();
   switch (detect_lip_track_format(text)) {
     case LipTrackFormat::Grid: return bridge_short_gaps(parse_grid_lip_csv(text, name));

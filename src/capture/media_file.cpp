@@ -9,17 +9,25 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <system_error>
 
 #include "core/error.h"
+#include "core/input_limits.h"
 
 namespace vocalip::capture_detail {
 namespace {
 
 std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+Error too_long(const std::filesystem::path& path) {
+  return Error("video is longer than " + std::to_string(int(limits::kMediaSeconds / 3600)) +
+               " hours, the most vocalip reads: " + quoted(path) + "; split the recording");
+}
 
 std::string ffmpeg_message(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
@@ -141,6 +149,7 @@ int find_stream(AVFormatContext& context, AVMediaType type) {
 }  // namespace
 
 struct GrayFrameReader::Impl {
+  std::filesystem::path path;
   FormatContext format;
   int stream_index = -1;
   std::unique_ptr<StreamDecoder> decoder;
@@ -151,7 +160,7 @@ struct GrayFrameReader::Impl {
   double last_time = -1;
   int expected_frames = 0;
 
-  explicit Impl(const std::filesystem::path& video) : format(open_media(video)) {
+  explicit Impl(const std::filesystem::path& video) : path(video), format(open_media(video)) {
     stream_index = find_stream(*format, AVMEDIA_TYPE_VIDEO);
     if (stream_index < 0)
       throw Error("no video stream in " + quoted(video) + "; capture needs a video of the speaker's face");
@@ -161,8 +170,10 @@ struct GrayFrameReader::Impl {
     const AVStream& stream = *format->streams[stream_index];
     AVRational rate = av_guess_frame_rate(format.get(), format->streams[stream_index], nullptr);
     if (rate.num > 0 && rate.den > 0) frame_interval = 1.0 / av_q2d(rate);
+    if (format->duration > 0 && double(format->duration) / AV_TIME_BASE > limits::kMediaSeconds)
+      throw too_long(video);
     if (stream.nb_frames > 0)
-      expected_frames = int(stream.nb_frames);
+      expected_frames = int(std::min<int64_t>(stream.nb_frames, std::numeric_limits<int>::max()));
     else if (format->duration > 0)
       expected_frames = int(std::lround(double(format->duration) / AV_TIME_BASE / frame_interval));
   }
@@ -202,6 +213,11 @@ int GrayFrameReader::expected_frames() const { return impl_->expected_frames; }
 bool GrayFrameReader::next(GrayFrame& frame) {
   if (!impl_->decoder->next(*impl_->decoded)) return false;
   frame.time = impl_->frame_time();
+  if (frame.time > limits::kMediaSeconds) throw too_long(impl_->path);
+  if (impl_->decoded->width > limits::kVideoSide || impl_->decoded->height > limits::kVideoSide)
+    throw Error("video pictures of " + std::to_string(impl_->decoded->width) + "x" +
+                std::to_string(impl_->decoded->height) + " are larger than " + std::to_string(limits::kVideoSide) +
+                " pixels a side: " + quoted(impl_->path) + "; scale the video down");
   frame.damaged = (impl_->decoded->flags & AV_FRAME_FLAG_CORRUPT) != 0 || impl_->decoded->decode_error_flags != 0;
   impl_->convert_to_gray(frame);
   av_frame_unref(impl_->decoded.get());
@@ -268,10 +284,12 @@ Audio decode_audio_track(const std::filesystem::path& video) {
       double delay = frame->best_effort_timestamp == AV_NOPTS_VALUE
                          ? 0.0
                          : stream_seconds(*format->streams[stream_index], frame->best_effort_timestamp) - file_start_seconds(*format);
+      if (delay > limits::kMediaSeconds) throw too_long(video);
       interleaved.assign(size_t(std::max(0.0, delay) * sample_rate) * converter->channels(), 0.0f);
     }
     if (frame->sample_rate == sample_rate && frame->ch_layout.nb_channels == converter->channels())
       converter->append(*frame, interleaved);
+    if (double(interleaved.size()) / converter->channels() / sample_rate > limits::kMediaSeconds) throw too_long(video);
     av_frame_unref(frame.get());
   }
   if (!converter) throw Error("the audio track of " + quoted(video) + " has no decodable samples (corrupt or truncated)");

@@ -20,7 +20,8 @@ struct GrayFrame {
 };
 
 // Reads the first video stream frame by frame. Throws for a missing file, a file that is not a video
-// ffmpeg can read, and a file without a video stream.
+// ffmpeg can read, a file without a video stream, and beyond core/input_limits.h: a video (declared or
+// decoded) longer than 4 hours or pictures more than 8192 pixels a side.
 class GrayFrameReader {
  public:
   explicit GrayFrameReader(const std::filesystem::path& video);
@@ -42,7 +43,7 @@ class GrayFrameReader {
 
 // The best audio stream of a video file as 16 kHz mono (the alignment format of audio/audio.h), on the clock
 // above: silence is prepended where the audio starts after the file does. Throws for a missing or unreadable
-// file, a file without an audio stream, and audio that cannot be decoded.
+// file, a file without an audio stream, audio that cannot be decoded, and audio (or a start) beyond 4 hours.
 Audio decode_audio_track(const std::filesystem::path& video);
 
 }  // namespace vocalip::capture_detail

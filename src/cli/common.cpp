@@ -8,6 +8,7 @@
 #include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "labels/labels.h"
 #include "model/default_model.h"
 #include "model/model_file.h"
@@ -26,11 +27,7 @@ std::string utterance_text(const UtteranceInput& input) {
     if (input.text.empty()) throw Error("no transcript: give --text \"...\" or --text-file FILE (or --labels FILE)");
     return input.text;
   }
-  std::ifstream in(input.text_file, std::ios::binary);
-  if (!in) throw Error("cannot read text file '" + input.text_file + "'; check the path");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  return limits::read_limited_file(input.text_file, limits::kTranscriptBytes, "text file");
 }
 
 Transcript read_transcript(const std::string& text, Language language) {

@@ -1,13 +1,10 @@
 #include "labels/labels.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "labels/label_formats.h"
 
 namespace vocalip {
@@ -33,11 +30,7 @@ std::string file_contents(const std::filesystem::path& path) {
   std::error_code error;
   if (!std::filesystem::exists(path, error)) throw Error("label file not found: " + quoted(path) + "; check the path");
   if (std::filesystem::is_directory(path, error)) throw Error("label path is a folder, not a file: " + quoted(path));
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream contents;
-  contents << in.rdbuf();
-  if (!in) throw Error("cannot read label file " + quoted(path) + ": " + std::strerror(errno));
-  return contents.str();
+  return limits::read_limited_file(path, limits::kLabelFileBytes, "label file");
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <vector>
 
 #include "core/error.h"
+#include "core/input_limits.h"
 
 namespace vocalip {
 namespace {
@@ -299,11 +299,7 @@ void save_model(const UnitModel& model, const std::filesystem::path& path) {
 }
 
 UnitModel load_model(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read model file '" + path.string() + "'; check the path");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_model(buffer.str(), path.string());
+  return parse_model(limits::read_limited_file(path, limits::kModelFileBytes, "model file"), path.string());
 }
 
 }  // namespace vocalip

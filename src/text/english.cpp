@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/espeak.h"
+#include "core/input_limits.h"
 #include "phones/phone_set.h"
 #include "text/english_normaliser.h"
 #include "text/espeak_to_arpabet.h"
@@ -220,9 +221,12 @@ std::vector<std::string> EnglishFrontEnd::normalise(std::string_view text) const
 }
 
 Transcript EnglishFrontEnd::read(std::string_view text) const {
+  limits::check_transcript_bytes(text);
   auto is_known = [this](std::string_view word) { return impl_->find(word) != nullptr; };
   Transcript transcript{Language::English, {}};
-  for (const SpokenWord& word : impl_->normaliser.normalise(text, is_known)) {
+  const std::vector<SpokenWord> words = impl_->normaliser.normalise(text, is_known);
+  limits::check_transcript_words(words.size());
+  for (const SpokenWord& word : words) {
     auto phones = impl_->pronounce(word);
     if (!phones.empty()) transcript.words.push_back({word.text, std::move(phones)});  // unsayable: dropped
   }

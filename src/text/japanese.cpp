@@ -12,6 +12,7 @@
 
 #include "core/embedded_data.h"
 #include "core/error.h"
+#include "core/input_limits.h"
 #include "core/tsv.h"
 
 namespace vocalip {
@@ -580,8 +581,11 @@ void append_for_devoicing(std::vector<DevoicingPhone>& stretch, std::vector<std:
 Transcript JapaneseFrontEnd::read(std::string_view text, std::vector<std::string>* notes) const {
   Transcript transcript;
   transcript.language = Language::Japanese;
+  limits::check_transcript_bytes(text);
+  std::vector<ReadWord> words = words_of(impl_->tokens(text), notes);
+  limits::check_transcript_words(words.size());
   std::vector<ReadWord> read_words;
-  for (ReadWord& word : words_of(impl_->tokens(text), notes)) {
+  for (ReadWord& word : words) {
     std::vector<std::string> phones = kana_to_phonemes(word.kana);
     if (phones.empty()) continue;  // only a ー with nothing to lengthen
     transcript.words.push_back({word.surface, std::move(phones)});
