@@ -8,7 +8,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
-fuzzers="${FUZZERS:-labels model lip_track manifest english japanese}"
+fuzzers="${FUZZERS:-labels model lip_track manifest english japanese audio}"
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DVOCALIP_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link" >/dev/null || exit 1
@@ -16,11 +16,11 @@ targets=()
 for f in $fuzzers; do targets+=("${f}_fuzzer"); done
 cmake --build build-fuzz --target "${targets[@]}" -j"$(nproc)" || exit 1
 
-# Inputs bigger than any real file of the kind are not worth the time: text and labels are small, model files
-# and capture tracks larger.
+# Inputs bigger than any real file of the kind are not worth the time: text and labels are small, model files,
+# capture tracks and audio headers with a little audio larger.
 max_len_of() {
   case "$1" in
-    model|lip_track) echo 65536 ;;
+    model|lip_track|audio) echo 65536 ;;
     english|japanese) echo 4096 ;;
     *) echo 16384 ;;
   esac
