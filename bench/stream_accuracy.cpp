@@ -1,5 +1,5 @@
 // Streaming lip sync against the offline result of the same audio and text (issue 6): how much the bounded
-// look-ahead costs. For each utterance, the offline pipeline (Aligner on the whole audio, then synthesize) and
+// look-ahead costs, with the transcript and without it (phone recognition; against the same offline result). For each utterance, the offline pipeline (Aligner on the whole audio, then synthesize) and
 // the stream (StreamingLipSync fed 100 ms pieces as they would arrive live) give weights at 30 fps; compared
 // over every frame: Pearson correlation and RMSE of the weights (all five targets pooled), of the mouth height
 // the weights show (sum K_n w_n) and of the estimated lip height; phone boundaries: the share of the stream's
@@ -78,7 +78,7 @@ std::vector<double> phone_starts(const Timeline& timeline) {
   return starts;
 }
 
-void measure(const Input& input, double lookahead, Aligner& aligner, Totals& totals) {
+void measure(const Input& input, double lookahead, bool with_text, Aligner& aligner, Totals& totals) {
   const UnitModel& model = default_model();
   const Timeline offline_timeline = aligner.align(input.audio, input.transcript);
   const SynthesisResult offline = synthesize(offline_timeline, model);
@@ -89,7 +89,7 @@ void measure(const Input& input, double lookahead, Aligner& aligner, Totals& tot
   StreamOptions options;
   options.lookahead = lookahead;
   const auto started = std::chrono::steady_clock::now();
-  StreamingLipSync sync(model, input.transcript, options);
+  StreamingLipSync sync = with_text ? StreamingLipSync(model, input.transcript, options) : StreamingLipSync(model, options);
   totals.processing_seconds -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();  // model loading aside
   std::vector<StreamFrame> frames;
   for (size_t i = 0; i < pcm.size(); i += kPiece) {
@@ -117,6 +117,7 @@ void measure(const Input& input, double lookahead, Aligner& aligner, Totals& tot
     totals.lip_height.add(frames[k].lip.height, offline.lip.samples[k].height);
   }
   const std::vector<double> streamed_starts = phone_starts(sync.timeline()), offline_starts = phone_starts(offline_timeline);
+  if (!with_text) return;  // recognised phones are other phones: no boundaries to pair
   if (streamed_starts.size() != offline_starts.size()) {
     ++totals.mismatched;
     return;
@@ -130,10 +131,13 @@ void measure(const Input& input, double lookahead, Aligner& aligner, Totals& tot
 }
 
 void print_row(const std::string& set, double lookahead, const Totals& t) {
-  std::printf("| %s | %.2f | %zu | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f / %.1f %% | %.3f | %.1f / %.1f |\n", set.c_str(),
+  char boundaries[64] = "-";
+  if (t.boundaries > 0)
+    std::snprintf(boundaries, sizeof boundaries, "%.1f / %.1f %%", 100.0 * double(t.within20) / double(t.boundaries),
+                  100.0 * double(t.within50) / double(t.boundaries));
+  std::printf("| %s | %.2f | %zu | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.3f | %.1f / %.1f |\n", set.c_str(),
               lookahead, t.utterances, t.audio_seconds, t.weights.correlation(), t.weights.rmse(), t.shown_height.correlation(),
-              t.shown_height.rmse(), t.lip_height.correlation(), 100.0 * double(t.within20) / double(t.boundaries),
-              100.0 * double(t.within50) / double(t.boundaries), t.processing_seconds / t.audio_seconds,
+              t.shown_height.rmse(), t.lip_height.correlation(), boundaries, t.processing_seconds / t.audio_seconds,
               1000 * t.processing_seconds / double(t.pieces), 1000 * t.max_piece_seconds);
   if (t.mismatched) std::printf("(%zu utterances' phone counts differ; their boundaries are left out)\n", t.mismatched);
   std::fflush(stdout);
@@ -203,16 +207,18 @@ int main(int argc, char** argv) {
                 "lip height r | phone starts within 20 / 50 ms | real-time factor | ms per 100 ms piece (mean / max) |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     Aligner aligner;
-    for (double lookahead : lookaheads)
-      for (const Set& set : sets) {
-        if (set.inputs.empty()) {
-          std::printf("| %s | (no data) |\n", set.name.c_str());
-          continue;
+    for (bool with_text : {true, false})
+      for (double lookahead : lookaheads)
+        for (const Set& set : sets) {
+          const std::string name = set.name + (with_text ? "" : ", no text (phone recognition)");
+          if (set.inputs.empty()) {
+            std::printf("| %s | (no data) |\n", name.c_str());
+            continue;
+          }
+          Totals totals;
+          for (const Input& input : set.inputs) measure(input, lookahead, with_text, aligner, totals);
+          print_row(name, lookahead, totals);
         }
-        Totals totals;
-        for (const Input& input : set.inputs) measure(input, lookahead, aligner, totals);
-        print_row(set.name, lookahead, totals);
-      }
   } catch (const Error& e) {
     std::fprintf(stderr, "stream_accuracy: %s\n", e.what());
     return 1;

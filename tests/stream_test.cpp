@@ -161,6 +161,45 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
   EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.7);
 }
 
+// Without a transcript, phones are recognised: the frames still do not depend on the pieces the audio
+// comes in, stay in [0, 1], and follow the offline result (with the transcript) of the same audio.
+TEST(Stream, WithoutTextPhonesAreRecognised) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  Aligner aligner;
+  std::vector<double> streamed_height, offline_height;
+  for (size_t which : {4, 6}) {
+    const Utterance u = grid_held_out(which);
+    auto recognised = [&](size_t chunk) {
+      StreamingLipSync sync(default_model());
+      std::vector<StreamFrame> frames;
+      for (size_t i = 0; i < u.pcm.size(); i += chunk) {
+        auto out = sync.push(std::span(u.pcm).subspan(i, std::min(chunk, u.pcm.size() - i)));
+        frames.insert(frames.end(), out.begin(), out.end());
+      }
+      auto out = sync.finish();
+      frames.insert(frames.end(), out.begin(), out.end());
+      return frames;
+    };
+    const std::vector<StreamFrame> frames = recognised(160), whole = recognised(u.pcm.size());
+    ASSERT_EQ(frames.size(), whole.size());
+    for (size_t k = 0; k < frames.size(); ++k) ASSERT_EQ(frames[k].weights, whole[k].weights) << k;
+    const SynthesisResult offline = synthesize(aligner.align(as_audio(u.pcm), u.transcript), default_model());
+    ASSERT_EQ(frames.size(), offline.weights.frames());
+    WeightTrack track{30, offline.weights.targets, std::vector<std::vector<double>>(offline.targets.size())};
+    for (const StreamFrame& f : frames)
+      for (size_t n = 0; n < f.weights.size(); ++n) {
+        ASSERT_TRUE(f.weights[n] >= 0 && f.weights[n] <= 1);
+        track.weights[n].push_back(f.weights[n]);
+      }
+    const LipTrajectory shown = reproduce_lips(track, offline.targets);
+    for (size_t k = 0; k < frames.size(); ++k) {
+      streamed_height.push_back(shown.samples[k].height);
+      offline_height.push_back(offline.reproduction.samples[k].height);
+    }
+  }
+  EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.0);
+}
+
 TEST(Stream, RefusesBadOptionsAndMisuse) {
   const Transcript transcript{Language::English, {{"ba", {"B", "AA"}}}};
   StreamOptions options;
@@ -242,6 +281,21 @@ TEST(StreamCli, PipedPcmGivesTheLibrarysFramesAsJsonLinesAndCsv) {
   EXPECT_EQ(rows.size() - 1, size_t(std::floor(u.duration * 60 + 1e-9)) + 1);
 }
 
+// No transcript: phones recognised, the same number of frames.
+TEST(StreamCli, WithoutTextRecognisesPhones) {
+  VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009.wav");
+  const Audio audio = load_audio(shared_data() / "cmu-arctic" / "arctic_a0009.wav");
+  testing::TempDir dir;
+  testing::write_file(dir / "a0009.pcm", s16le(to_pcm(audio.samples)));
+  const auto result = run_stream_cli(dir / "a0009.pcm", "--fps 25");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::vector<std::string> lines = lines_of(result.out);
+  ASSERT_EQ(lines.size(), size_t(std::floor(audio.duration() * 25 + 1e-9)) + 1);
+  EXPECT_EQ(lines[1].rfind("{\"t\":0.0400,\"a\":", 0), 0u) << lines[1];
+  // The speaker opens the mouth somewhere: not every frame is the closed, neutral mouth.
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return l.find("\"height\":0.0000") == std::string::npos; }));
+}
+
 TEST(StreamCli, BadInputIsOneClearLine) {
   testing::TempDir dir;
   testing::write_file(dir / "odd.pcm", std::string(3201, '\0'));
@@ -256,9 +310,9 @@ TEST(StreamCli, BadInputIsOneClearLine) {
   result = run_stream_cli(dir / "empty.pcm", "--text 'hello' --lookahead 5");
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.err.find("look-ahead 5 s is out of range"), std::string::npos) << result.err;
-  result = run_stream_cli(dir / "empty.pcm", "");
+  result = run_stream_cli(dir / "odd.pcm", "--text-file '" + (dir / "missing.txt").string() + "'");
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_NE(result.err.find("no transcript"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("missing.txt"), std::string::npos) << result.err;
   EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
 }
 

@@ -18,44 +18,33 @@
 #include <vector>
 
 #include "align/aligner.h"
+#include "align/stream_phones.h"
 #include "core/timeline.h"
 #include "text/transcript.h"
 
 namespace vocalip {
 
-struct StreamPhones {
-  // Contiguous from the start of the committed phone containing the asked-for time to scored_until: the
-  // committed phones (up to committed_until), then the best path's (provisional: more audio may change them).
-  // The last one is cut at scored_until, where the audio scored so far ends.
-  std::vector<PhoneSegment> segments;
-  double committed_until = 0;
-  double scored_until = 0;
-  // The transcript's phones after the last one on the path, in order, with their words (times 0): what is
-  // still to be said.
-  std::vector<PhoneSegment> upcoming;
-};
-
-class StreamingAligner {
+class StreamingAligner : public StreamPhoneSource {
  public:
   // Loads the acoustic model (~0.1 s). Throws Error as Aligner does for a transcript without phones.
   explicit StreamingAligner(const Transcript& transcript, const AlignerOptions& options = {});
-  ~StreamingAligner();
+  ~StreamingAligner() override;
   StreamingAligner(StreamingAligner&&) noexcept;
   StreamingAligner& operator=(StreamingAligner&&) noexcept;
 
   // The next samples (16 kHz mono); scores and searches every frame they complete.
-  void push(std::span<const std::int16_t> samples);
+  void push(std::span<const std::int16_t> samples) override;
   // The audio has ended: scores the last frames and commits everything, by the best complete path where
   // one survives (the transcript said to its end), else by the best partial one.
-  void finish();
+  void finish() override;
 
   // Seconds: where the audio that the scored frames cover ends (frame boundaries are halfway between
   // analysis-window centres, as Aligner's).
-  double scored_until() const;
+  double scored_until() const override;
   // Fixes the phones up to time t (clamped to scored_until()).
-  void commit(double t);
+  void commit(double t) override;
   // The phones from the committed one containing time `since` on, as described at StreamPhones.
-  StreamPhones phones(double since) const;
+  StreamPhones phones(double since) const override;
 
  private:
   struct Impl;

@@ -1,7 +1,8 @@
-// vocalip stream (--text "..." | --text-file F) [--lang] [--lookahead 0.15] [--fps 30] [--model FILE]
+// vocalip stream [--text "..." | --text-file F] [--lang] [--lookahead 0.15] [--fps 30] [--model FILE]
 //                [--format jsonl|csv]
 // Raw 16 kHz mono s16le PCM on stdin, in whatever pieces it arrives; one line per final frame on stdout, flushed
-// at once, e.g. `ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream --text-file line.txt`.
+// at once, e.g. `ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream --text-file line.txt`. Without a
+// transcript, phones are recognised (less accurate).
 #include <unistd.h>
 
 #include <cerrno>
@@ -48,7 +49,10 @@ int run_stream(const StreamCommandOptions& options) {
   StreamOptions stream_options;
   stream_options.lookahead = options.lookahead;
   stream_options.synthesis.fps = options.fps;
-  StreamingLipSync sync(chosen_model.get(), transcript_of(options.input), stream_options);
+  // Without a transcript, the phones come from recognition.
+  const bool with_text = !options.input.text.empty() || !options.input.text_file.empty();
+  StreamingLipSync sync = with_text ? StreamingLipSync(chosen_model.get(), transcript_of(options.input), stream_options)
+                                    : StreamingLipSync(chosen_model.get(), stream_options);
   const bool csv = options.format == "csv";
   const std::vector<std::string>& targets = sync.targets();
   if (csv) {
@@ -90,7 +94,7 @@ Run add_stream_command(CLI::App& app) {
   auto options = std::make_shared<StreamCommandOptions>();
   CLI::App* command = app.add_subcommand(
       "stream", "Live lip sync: raw 16 kHz mono s16le PCM on stdin -> one line of weights per frame on stdout, with a bounded look-ahead");
-  auto* text = command->add_option("--text", options->input.text, "Transcript");
+  auto* text = command->add_option("--text", options->input.text, "Transcript (without one, phones are recognised: less accurate)");
   auto* text_file = command->add_option("--text-file", options->input.text_file, "Transcript file (UTF-8)");
   text->excludes(text_file);
   command->add_option("--lang", options->input.lang, "Language of the text: en, ja or auto (by script)")

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "align/streaming_aligner.h"
+#include "align/streaming_recogniser.h"
 #include "phones/phone_set.h"
 
 namespace vocalip {
@@ -56,7 +58,7 @@ struct StreamingLipSync::Impl {
   const UnitModel& model;
   Language language;
   StreamOptions options;
-  StreamingAligner aligner;
+  std::unique_ptr<StreamPhoneSource> phone_source;
   std::vector<std::string> targets;
   std::vector<std::int16_t> block;  // the samples of the block not yet complete
   size_t blocks = 0;                // complete blocks fed to the aligner
@@ -65,8 +67,13 @@ struct StreamingLipSync::Impl {
   LipSample last_lip;
   bool finished = false;
 
-  Impl(const UnitModel& m, const Transcript& transcript, const StreamOptions& o)
-      : model(m), language(transcript.language), options(o), aligner((check(o), transcript), o.aligner) {
+  Impl(const UnitModel& m, const Transcript* transcript, const StreamOptions& o)
+      : model(m), language(transcript ? transcript->language : Language::English), options(o) {
+    check(options);
+    if (transcript)
+      phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
+    else
+      phone_source = std::make_unique<StreamingRecogniser>(options.aligner);
     for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
     for (const BlendTarget& t : options.synthesis.extra_targets) targets.push_back(t.name);
     block.reserve(kBlock);
@@ -81,7 +88,7 @@ struct StreamingLipSync::Impl {
 
   // The window's timeline, from a frame boundary at or before `since` (frame first_frame there), or empty.
   Timeline window(double since, double end_of_audio, size_t& first_frame) const {
-    StreamPhones phones = aligner.phones(since);
+    StreamPhones phones = phone_source->phones(since);
     Timeline timeline;
     timeline.language = language;
     auto& segments = phones.segments;
@@ -176,12 +183,12 @@ struct StreamingLipSync::Impl {
         size_t to = next_frame;
         while (decision_sample(to) <= available && decision_sample(to) < block_end) ++to;
         if (to > next_frame) {
-          aligner.commit(frame_time(to - 1));
+          phone_source->commit(frame_time(to - 1));
           emit(next_frame, to, 0, out);
         }
       }
       if (block.size() < kBlock) break;
-      aligner.push(block);
+      phone_source->push(block);
       block.clear();
       ++blocks;
     }
@@ -192,8 +199,8 @@ struct StreamingLipSync::Impl {
     if (finished) throw Error("finish() called twice on a stream");
     if (received() == 0) throw Error("no audio arrived: the stream is empty");
     std::vector<StreamFrame> out;
-    if (!block.empty()) aligner.push(block);
-    aligner.finish();
+    if (!block.empty()) phone_source->push(block);
+    phone_source->finish();
     finished = true;
     const double duration = double(received()) / kAlignSampleRate;
     const size_t frames = size_t(std::floor(duration * options.synthesis.fps + 1e-9)) + 1;
@@ -203,7 +210,9 @@ struct StreamingLipSync::Impl {
 };
 
 StreamingLipSync::StreamingLipSync(const UnitModel& model, const Transcript& transcript, const StreamOptions& options)
-    : impl_(std::make_unique<Impl>(model, transcript, options)) {}
+    : impl_(std::make_unique<Impl>(model, &transcript, options)) {}
+StreamingLipSync::StreamingLipSync(const UnitModel& model, const StreamOptions& options)
+    : impl_(std::make_unique<Impl>(model, nullptr, options)) {}
 StreamingLipSync::~StreamingLipSync() = default;
 StreamingLipSync::StreamingLipSync(StreamingLipSync&&) noexcept = default;
 StreamingLipSync& StreamingLipSync::operator=(StreamingLipSync&&) noexcept = default;
@@ -226,7 +235,7 @@ double StreamingLipSync::received_seconds() const { return double(impl_->receive
 Timeline StreamingLipSync::timeline() const {
   Timeline timeline;
   timeline.language = impl_->language;
-  StreamPhones phones = impl_->aligner.phones(0);
+  StreamPhones phones = impl_->phone_source->phones(0);
   for (PhoneSegment& s : phones.segments)
     if (s.start < phones.committed_until) timeline.segments.push_back(std::move(s));
   if (!timeline.segments.empty()) timeline.segments.back().end = phones.committed_until;

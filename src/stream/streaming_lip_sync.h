@@ -17,15 +17,18 @@
 // search of the audio (as the offline aligner's, per 10 ms frame). Memory is bounded too (the committed
 // phones aside: a few bytes each).
 //
+// Without a transcript, the phones come from phone recognition (align/streaming_recogniser.h) instead, with
+// the same fixed-lag commits and windows (and no transcript to predict the next phones from): less accurate,
+// for speech whose words are not known in advance.
+//
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
-// Without a transcript there is no stream: phone recognition is not implemented (see README, Streaming).
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "align/aligner.h"
-#include "align/streaming_aligner.h"
+#include "align/stream_phones.h"
 #include "model/unit_model.h"
 #include "synth/synthesize.h"
 #include "text/transcript.h"
@@ -53,6 +56,8 @@ class StreamingLipSync {
  public:
   // Throws Error for options out of range, a transcript without phones, and what synthesize() rejects.
   StreamingLipSync(const UnitModel& model, const Transcript& transcript, const StreamOptions& options = {});
+  // Without a transcript: phones by recognition (English phones, whatever the language).
+  explicit StreamingLipSync(const UnitModel& model, const StreamOptions& options = {});
   ~StreamingLipSync();
   StreamingLipSync(StreamingLipSync&&) noexcept;
   StreamingLipSync& operator=(StreamingLipSync&&) noexcept;

@@ -1,0 +1,37 @@
+#pragma once
+// Phones of a live stream without a transcript: PocketSphinx's phone recognition (its allphone search over
+// context-independent phones with the en-us phone language model of pocketsphinx-en-us), fed frame by frame as the audio arrives. The best
+// partial hypothesis's phone segmentation is the timeline so far; commit() fixes it up to a time (fixed-lag
+// decision, as StreamingAligner's). English phones (ARPAbet; noise and silence become pauses), whatever the
+// language spoken: the lips need the vowels and the consonant groups, not the words.
+//
+// Cost: the search is PocketSphinx's per 10 ms frame; reading the partial hypothesis traces back over the
+// current recognition utterance, which is restarted at a pause once it is longer than 10 s (at the latest at
+// 30 s), so both stay bounded however long the stream runs. The cepstral mean is updated every frame, as
+// AcousticModel::feed_live does.
+#include <memory>
+
+#include "align/aligner.h"
+#include "align/stream_phones.h"
+
+namespace vocalip {
+
+class StreamingRecogniser : public StreamPhoneSource {
+ public:
+  // Loads the acoustic model and the phone language model (en-us-phone.lm.bin beside the acoustic model's
+  // folder). Throws Error if they are missing.
+  explicit StreamingRecogniser(const AlignerOptions& options = {});
+  ~StreamingRecogniser() override;
+
+  void push(std::span<const std::int16_t> samples) override;
+  void finish() override;
+  double scored_until() const override;
+  void commit(double t) override;
+  StreamPhones phones(double since) const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vocalip
