@@ -246,6 +246,15 @@ TEST(GltfApply, NamedMorphsAreAnimatedOthersHeldAtZeroAndTheModelKept) {
   }
 }
 
+TEST(GltfApply, AnimatingAnAnimatedModelAgainReplacesItsAnimation) {
+  AnimatableModel rig = animatable_model(model_with_morphs({"A", "I", "U", "E", "O"}), "model.glb", {});
+  const std::string once = animated_model_bytes(rig, speech_like(2.0, 30), kTolerance);
+  const std::string twice = animated_model_bytes(animatable_model(once, "animated.glb", {}), speech_like(5.0, 30), kTolerance);
+  tinygltf::Model model = load(twice);
+  ASSERT_EQ(model.animations.size(), 1u);
+  EXPECT_FLOAT_EQ(floats(model, model.animations[0].samplers.at(0).input).back(), 5.0f);
+}
+
 TEST(GltfApply, VrmExpressionsAreFoundWithTheirBindWeights) {
   // A VRM 0.x blend shape group binds 'a' to morph 1 at 50 (of 100); VRM 1.0 would win where both exist.
   Glb glb = parse_glb(model_with_morphs({"Foo", "Bar"}), "model.glb");

@@ -29,6 +29,7 @@
 //   the duration at the weights' frame rate with keys reduced as for vmd; a humanoid with only the hips (at
 //   1 m, no tracks). Other targets are not written (VRM has no preset for them).
 // - lab (.lab), textgrid (.TextGrid): the phoneme timeline as label files (labels/labels.h).
+// A user's glTF model with the animation added (--apply-to) is not a format of its own: see gltf_apply.h.
 #include <filesystem>
 #include <map>
 #include <string>

@@ -20,6 +20,7 @@ using export_detail::VrmPreset;
 // Keys are stored as float32: reduce within what float rounding leaves of the tolerance.
 constexpr double kFloatMargin = 1e-6;
 constexpr size_t kListedMorphs = 40;  // morph names an error message lists at most
+constexpr const char* kAnimationName = "vocalip";
 
 std::string ascii_lower(std::string_view text) {
   std::string lower(text);
@@ -284,7 +285,12 @@ std::string animated_model_bytes(const AnimatableModel& model, const Animation& 
   }
   if (channels.empty())
     throw Error("the vowel morphs of the model '" + model.name + "' are on meshes that no node of it shows");
-  append_element(glb.json, "animations", {{"name", "vocalip"}, {"channels", channels}, {"samplers", samplers}});
+  // A model animated before (its output given as --apply-to again) gets the new animation in place of the old.
+  if (auto animations = glb.json.find("animations"); animations != glb.json.end() && animations->is_array())
+    animations->erase(std::remove_if(animations->begin(), animations->end(),
+                                     [](const Json& a) { return a.is_object() && a.value("name", Json()) == kAnimationName; }),
+                      animations->end());
+  append_element(glb.json, "animations", {{"name", kAnimationName}, {"channels", channels}, {"samplers", samplers}});
   return glb_bytes(glb);
 }
 

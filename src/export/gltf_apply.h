@@ -41,7 +41,8 @@ AnimatableModel read_animatable_model(const std::filesystem::path& path,
 
 // The model with the animation appended: for each animated mesh one LINEAR weights sampler from 0 to the
 // duration (all of the mesh's morph targets, those not bound held at 0), keys reduced so that every bound
-// morph is within keyframe_tolerance of the weights.
+// morph is within keyframe_tolerance of the weights. An animation "vocalip" the model already has (from an
+// earlier run) is replaced; its key data stays in the buffer, unreferenced.
 std::string animated_model_bytes(const AnimatableModel& model, const Animation& animation, double keyframe_tolerance);
 
 }  // namespace vocalip
