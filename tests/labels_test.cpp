@@ -390,6 +390,17 @@ TEST(TextGrid, Errors) {
   expect_parse_error(unknown, LabelFormat::TextGrid, {"line 22", "'@:'"});
 }
 
+TEST(TextGrid, CountsTooLargeForAnIntegerAreAnError) {
+  // Fuzz finding: a tier count of 2.3e30 was converted to size_t, undefined behaviour (UBSan).
+  for (const char* count : {"2333333333333333330E30", "1e300", "18446744073709551616"}) {
+    std::string grid = long_textgrid({{"phones", {{0, 0.5, "AA"}}}});
+    const size_t at = grid.find("intervals: size = 1");
+    ASSERT_NE(at, std::string::npos);
+    grid.replace(at, 19, std::string("intervals: size = ") + count);
+    expect_parse_error(grid, LabelFormat::TextGrid, {"whole number", count});
+  }
+}
+
 TEST(TextGrid, MissingTierNamesTheTiersThereAre) {
   try {
     parse_textgrid_tier(kShortTextGrid, "Phonetic");

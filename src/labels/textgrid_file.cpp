@@ -8,6 +8,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 
 #include "core/error.h"
 #include "labels/label_formats.h"
@@ -175,7 +176,8 @@ class TokenReader {
 
   size_t count(const char* what) {
     const Token& token = next(Token::Number, what);
-    if (token.number < 0 || token.number != double(size_t(token.number)))
+    // Range first: converting a double beyond size_t's range is undefined behaviour.
+    if (!(token.number >= 0 && token.number < 0x1p53) || token.number != std::floor(token.number))
       throw Error("line " + std::to_string(token.line) + ": " + what + " must be a whole number, found '" + token.text + "'");
     return size_t(token.number);
   }
