@@ -8,7 +8,9 @@
 // itself is exact by construction: a frame is out when the audio to its time + lookahead is in, plus the
 // processing time of that piece.
 //
-//   stream_accuracy [--grid DIR] [--librivox DIR] [--lookahead S ...]
+//   stream_accuracy [--grid DIR] [--librivox DIR] [--lookahead S ...] [--only TEXT]
+//
+// --only TEXT runs the rows whose name contains TEXT ("LibriVox", "no text", "s31").
 //
 // Sets: GRID s1 held-out sentences (model/grid_corpus.h validation split), the held-out speakers s26 and s31,
 // and a longer recording: the five LibriVox utterances of Debian's pocketsphinx-testdata joined into one
@@ -183,13 +185,15 @@ int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid";
   std::filesystem::path librivox = "/usr/share/pocketsphinx/test/data/librivox";
   std::vector<double> lookaheads;
+  std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc) grid = argv[++i];
     else if (arg == "--librivox" && i + 1 < argc) librivox = argv[++i];
     else if (arg == "--lookahead" && i + 1 < argc) lookaheads.push_back(std::stod(argv[++i]));
+    else if (arg == "--only" && i + 1 < argc) only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--grid DIR] [--librivox DIR] [--lookahead S ...]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--grid DIR] [--librivox DIR] [--lookahead S ...] [--only TEXT]\n", argv[0]);
       return 2;
     }
   }
@@ -211,6 +215,7 @@ int main(int argc, char** argv) {
       for (double lookahead : lookaheads)
         for (const Set& set : sets) {
           const std::string name = set.name + (with_text ? "" : ", no text (phone recognition)");
+          if (name.find(only) == std::string::npos) continue;
           if (set.inputs.empty()) {
             std::printf("| %s | (no data) |\n", name.c_str());
             continue;

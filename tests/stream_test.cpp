@@ -200,6 +200,44 @@ TEST(Stream, WithoutTextPhonesAreRecognised) {
   EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.0);
 }
 
+// The share of the time in [from, to) that is speech (not a pause) in both timelines, over the time that is
+// speech in `reference`.
+double shared_speech(const Timeline& streamed, const Timeline& reference, double from, double to) {
+  auto speaking = [](const Timeline& t, double time) {
+    for (const PhoneSegment& s : t.segments)
+      if (time >= s.start && time < s.end) return s.phone != kPause;
+    return false;
+  };
+  int speech = 0, both = 0;
+  for (double time = from; time < to; time += 0.01)
+    if (speaking(reference, time)) {
+      ++speech;
+      both += speaking(streamed, time);
+    }
+  return speech ? double(both) / speech : 0;
+}
+
+TEST(Stream, WithoutTextLongStreamsKeepTheirTimesAcrossRecognitionRestarts) {
+  // Recognition restarts its utterance at a pause after 10 s; the phones after a restart once came out shifted
+  // by the length of the utterances before it (PocketSphinx's allphone search numbers frames on).
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  Utterance joined;
+  for (size_t which = 0; which < 7; ++which) {
+    const Utterance u = grid_held_out(which);
+    joined.pcm.insert(joined.pcm.end(), u.pcm.begin(), u.pcm.end());
+    joined.transcript.words.insert(joined.transcript.words.end(), u.transcript.words.begin(), u.transcript.words.end());
+  }
+  ASSERT_GT(joined.pcm.size(), size_t(18 * kAlignSampleRate));
+  StreamingLipSync sync(default_model());
+  for (size_t i = 0; i < joined.pcm.size(); i += 1600)
+    sync.push(std::span(joined.pcm).subspan(i, std::min<size_t>(1600, joined.pcm.size() - i)));
+  sync.finish();
+  const Timeline offline = Aligner().align(as_audio(joined.pcm), joined.transcript);
+  const double end = double(joined.pcm.size()) / kAlignSampleRate;
+  EXPECT_GT(shared_speech(sync.timeline(), offline, 0, 10), 0.8);
+  EXPECT_GT(shared_speech(sync.timeline(), offline, 10, end), 0.8);
+}
+
 TEST(Stream, RefusesBadOptionsAndMisuse) {
   const Transcript transcript{Language::English, {{"ba", {"B", "AA"}}}};
   StreamOptions options;
@@ -289,6 +327,7 @@ TEST(StreamCli, WithoutTextRecognisesPhones) {
   testing::write_file(dir / "a0009.pcm", s16le(to_pcm(audio.samples)));
   const auto result = run_stream_cli(dir / "a0009.pcm", "--fps 25");
   ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err, "");  // PocketSphinx's log (its configuration) stays off the terminal
   const std::vector<std::string> lines = lines_of(result.out);
   ASSERT_EQ(lines.size(), size_t(std::floor(audio.duration() * 25 + 1e-9)) + 1);
   EXPECT_EQ(lines[1].rfind("{\"t\":0.0400,\"a\":", 0), 0u) << lines[1];

@@ -58,6 +58,7 @@ struct StreamingRecogniser::Impl {
 
   explicit Impl(const AlignerOptions& options) {
     err_set_callback(keep_errors, nullptr);
+    err_set_logfp(nullptr);  // else ps_init prints its whole configuration on stderr
     const std::filesystem::path dir = acoustic_model_directory(options);
     const std::filesystem::path lm = dir.parent_path() / "en-us-phone.lm.bin";
     if (!std::filesystem::exists(dir / "mdef") || !std::filesystem::exists(lm))
@@ -89,9 +90,15 @@ struct StreamingRecogniser::Impl {
   // The current recognition utterance's phones: (phone, start, end) in stream seconds.
   std::vector<PhoneSegment> hypothesis() const {
     std::vector<PhoneSegment> out;
+    // The allphone search numbers its frames on from the utterances before (ps_get_n_frames starts again at
+    // 0): the first phone starts at the utterance's first frame, so frames count from there.
+    int base = -1;
     for (ps_seg_t* s = ps_seg_iter(decoder); s; s = ps_seg_next(s)) {
       int first = 0, last = 0;
       ps_seg_frames(s, &first, &last);
+      if (base < 0) base = first;
+      first -= base;
+      last -= base;
       const std::string phone = phone_of(ps_seg_word(s));
       const double start = frame_time(utterance_first_frame + first), end = frame_time(utterance_first_frame + last + 1);
       if (!out.empty() && out.back().phone == phone)
