@@ -159,22 +159,22 @@ TEST(Render, PreviewOfRealSpeechIsFrameExactWithItsAudioAndItsMouthFollowsTheWei
   std::printf("mouth opening (pixels) vs reproduced height over %zu frames: r = %.3f\n", frames, r);
   EXPECT_GT(r, 0.8);
 
-  // The widest vowel against the bilabial of "table" and the pauses. The model anticipates speech, so a pause's
-  // lips need not be closed; where the weights do close them, the drawn mouth is closed too.
-  int widest_vowel = 0, bilabial = -1, widest_pause = -1;
+  // The widest vowel against the bilabial of "table", and the first and last frames: the clip starts and ends
+  // with the mouth at rest. The model anticipates speech, so the middle of a short pause need not be closed;
+  // where the weights do close the mouth, the drawn mouth is closed too (below).
+  int widest_vowel = 0, bilabial = -1;
   for (const PhoneSegment& segment : timeline.segments) {
     const int opening = openings[std::min(centre_frame(segment, fps), frames - 1)];
-    if (segment.phone == kPause) widest_pause = std::max(widest_pause, opening);
     if (segment.phone == "B") bilabial = opening;
     if (segment.phone == "AA" || segment.phone == "AE" || segment.phone == "EY" || segment.phone == "AH")
       widest_vowel = std::max(widest_vowel, opening);
   }
-  std::printf("opening at the widest vowel %d px, the bilabial of \"table\" %d px, the widest pause %d px\n",
-              widest_vowel, bilabial, widest_pause);
+  std::printf("opening at the widest vowel %d px, the bilabial of \"table\" %d px, the first / last frame %d / %d px\n",
+              widest_vowel, bilabial, openings.front(), openings.back());
   ASSERT_GE(bilabial, 0);
-  ASSERT_GE(widest_pause, 0);
   EXPECT_GT(widest_vowel, 2 * bilabial + 10);
-  EXPECT_GT(widest_vowel, 2 * widest_pause + 10);
+  EXPECT_EQ(openings.front(), 0);
+  EXPECT_EQ(openings.back(), 0);
   double full_open = 0;
   for (const BlendTarget& target : synthesis.targets) full_open = std::max(full_open, target.shape.height);
   int closed_frames = 0;

@@ -273,10 +273,20 @@ double quantile(std::vector<double> values, double q) {
 }
 
 // The closure gain at times start + k / rate, k < count: the product of closure_factor over the bilabial
-// segments (1 everywhere if closing is off).
+// segments (1 everywhere if closing is off), and a rise from 0 over a leading pause and fall to 0 over a
+// trailing one, so that the mouth is at rest where the timeline starts and ends (a clip never opens or
+// closes on an open mouth), however far a Gaussian reaches.
 std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, double start, double rate, size_t count,
                                   bool close) {
   std::vector<double> gain(count, 1.0);
+  if (segments.empty()) return gain;
+  auto time_of = [&](size_t k) { return start + static_cast<double>(k) / rate; };
+  const BlendSegment &front = segments.front(), &back = segments.back();
+  for (size_t k = 0; k < count; ++k) {
+    const double t = time_of(k);
+    if (front.group == kPause && t < front.end && front.end > front.start) gain[k] *= raised_cosine((t - front.start) / (front.end - front.start));
+    if (back.group == kPause && t > back.start && back.end > back.start) gain[k] *= raised_cosine((back.end - t) / (back.end - back.start));
+  }
   if (!close) return gain;
   for (const BlendSegment& s : segments) {
     if (s.group != "bilabial") continue;
@@ -352,7 +362,16 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
 
   std::vector<std::vector<Component>> windows(splits.size() + 1);
   std::vector<std::vector<std::array<double, 3>>> starts(splits.size() + 1);  // amplitude, centre, sigma
-  for (const BlendSegment& s : segments) {
+  // A neighbouring segment a vowel's Gaussians may reach into: a consonant, not a pause nor a vowel (a vowel
+  // segment's group is the name of its target).
+  auto reach_into = [&](size_t i) {
+    if (i >= segments.size() || segments[i].group == kPause) return 0.0;
+    for (const BlendTarget& t : targets)
+      if (t.name == segments[i].group) return 0.0;
+    return options.consonant_reach * (segments[i].end - segments[i].start);
+  };
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const BlendSegment& s = segments[i];
     const double length = s.end - s.start;
     const size_t window = static_cast<size_t>(std::upper_bound(splits.begin(), splits.end(), (s.start + s.end) / 2) - splits.begin());
     for (size_t n = 0; n < targets.size(); ++n) {
@@ -369,6 +388,8 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
         c.lo = s.start + m * share;
         c.hi = c.lo + share;
         const double centre = (c.lo + c.hi) / 2;
+        if (m == 0 && i > 0) c.lo -= reach_into(i - 1);
+        if (m == count - 1) c.hi += reach_into(i + 1);
         starts[window].push_back({dot(trajectory.at(centre), target.shape) / norm2, centre, share / 2});
         windows[window].push_back(c);
       }

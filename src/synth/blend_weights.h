@@ -4,7 +4,8 @@
 // with the Gaussians of target n only in segments whose group target n may occupy (a vowel target: segments
 // of that vowel), each centre p_nm bounded to its own share of its segment, 0 <= A <= 1 and sigma within
 // [min_sigma, max_sigma]. At bilabials the vowel weights are multiplied by a known closure gain, inside the
-// fit, so that the rig's mouth closes there. The loss is soft-L1 (a smooth absolute error, as the poster's
+// fit, so that the rig's mouth closes there; likewise over a leading and a trailing pause, so that the mouth
+// is at rest where the timeline starts and ends. The loss is soft-L1 (a smooth absolute error, as the poster's
 // |.|), minimised by Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a
 // Gaussian reaches only a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than two
 // Gaussians reach (8 max_sigma), where nothing moves, so its cost is linear in the length of the speech.
@@ -42,10 +43,17 @@ struct BlendOptions {
   // 0.5, 0.785 at 0.25, 0.776 at 0.1; width r 0.389 at 1, 0.368 at 0.25).
   double width_weight = 0.25;
   // A Gaussian narrower than min_sigma opens or closes the mouth faster than lips move; one wider than
-  // max_sigma blurs neighbouring syllables together and opens the mouth in the short pauses around them.
+  // max_sigma blurs neighbouring syllables together and opens the mouth in the short pauses around them
+  // (development, with consonant_reach 1: shown height r 0.789 at 0.12, 0.791 at 0.14, 0.794 at 0.16, 0.793
+  // at 0.2 and 0.25, where width r falls: 0.382, 0.369, 0.373, 0.366, 0.362).
   double min_sigma = 0.03;
-  double max_sigma = 0.12;
+  double max_sigma = 0.16;
   double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
+  // How far into a neighbouring consonant the first and last Gaussians of a vowel may move their centres, as
+  // a share of that consonant's length (0: confined to the vowel, as the poster's; pauses are never entered):
+  // lips anticipate and carry over vowels through consonants (development: shown height r 0.784 at 0, 0.790
+  // at 0.5, 0.789 at 1; width r 0.368, 0.365, 0.382).
+  double consonant_reach = 1;
   // The weights of targets not made for bilabials fall to 0 over the middle of every p/b/m segment
   // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
   // the Gaussians to the lips as closed, instead of cutting them down afterwards.

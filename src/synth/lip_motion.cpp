@@ -211,7 +211,13 @@ void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& co
     const bool has_before = k > 0, has_after = end < n;
     const double t_before = grid_time(first_index + static_cast<long>(k) - 1);
     const double t_after = grid_time(first_index + static_cast<long>(end));
-    const double relax = has_before && has_after ? std::min(relax_seconds, t_after - t_before) : relax_seconds;
+    // At the start and end of the timeline the mouth is at rest: a leading or trailing pause moves between
+    // neutral and the speech within its own length.
+    const double t_first = grid_time(first_index), t_last = grid_time(first_index + static_cast<long>(n) - 1);
+    const double relax = has_before && has_after ? std::min(relax_seconds, t_after - t_before)
+                         : has_after             ? std::min(relax_seconds, t_after - t_first)
+                         : has_before            ? std::min(relax_seconds, t_last - t_before)
+                                                 : relax_seconds;
     const LipSample before = has_before ? values[k - 1] : LipSample{};
     const LipSample after = has_after ? values[end] : LipSample{};
     for (size_t g = k; g < end; ++g) {
