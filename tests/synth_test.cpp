@@ -294,6 +294,23 @@ TEST(Synthesis, LongPausesAreNeutralAndTheVowelsOpen) {
   EXPECT_EQ(*std::max_element(r.weights.weights[0].begin(), r.weights.weights[0].begin() + 60), 0.0);  // no a in "bin"
 }
 
+TEST(Synthesis, ShortLeadingAndTrailingPausesStartAndEndAtRest) {
+  // A clip opens and closes on the rest mouth even when speech starts 0.1 s in (the lips still anticipate the
+  // first vowel within the pause) and the vowel's Gaussians reach further than the pause is long.
+  const UnitModel model = made_model();
+  const Timeline t = timeline_of({{0, 0.1, "sil"}, {0.1, 0.45, "AA"}, {0.45, 0.55, "T"}, {0.55, 0.95, "AA"}, {0.95, 1.05, "sil"}});
+  const SynthesisResult r = synthesize(t, model);
+  expect_finite_and_bounded(r);
+  expect_continuous(r);
+  EXPECT_NEAR(r.motion.trajectory.at(0).height, 0, 1e-9);
+  EXPECT_NEAR(r.motion.trajectory.at(1.05).height, 0, 1e-9);
+  for (const auto& track : r.weights.weights) {
+    EXPECT_EQ(track.front(), 0.0);
+    EXPECT_EQ(track.back(), 0.0);
+  }
+  EXPECT_GT(r.weights.weights[0][static_cast<size_t>(std::lround(0.3 * 30))], 0.3);  // the AA opens
+}
+
 TEST(Synthesis, VeryShortAndVeryLongVowelsStayFiniteAndALongVowelHolds) {
   const UnitModel model = made_model();
   const Timeline t = timeline_of({{0, 0.3, "sil"}, {0.3, 0.31, "AA"}, {0.31, 0.4, "T"}, {0.4, 2.4, "AA"}, {2.4, 2.5, "T"}, {2.5, 3, "sil"}});

@@ -282,10 +282,12 @@ std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, dou
   if (segments.empty()) return gain;
   auto time_of = [&](size_t k) { return start + static_cast<double>(k) / rate; };
   const BlendSegment &front = segments.front(), &back = segments.back();
+  // The fall ends at the last sample, which can come before the timeline's end (frames k / fps).
+  const double rest = count > 0 ? std::min(back.end, time_of(count - 1)) : back.end;
   for (size_t k = 0; k < count; ++k) {
     const double t = time_of(k);
     if (front.group == kPause && t < front.end && front.end > front.start) gain[k] *= raised_cosine((t - front.start) / (front.end - front.start));
-    if (back.group == kPause && t > back.start && back.end > back.start) gain[k] *= raised_cosine((back.end - t) / (back.end - back.start));
+    if (back.group == kPause && t > back.start && rest > back.start) gain[k] *= raised_cosine((rest - t) / (rest - back.start));
   }
   if (!close) return gain;
   for (const BlendSegment& s : segments) {
