@@ -25,6 +25,13 @@ find_package(dlib REQUIRED)
 # Preview video: cairo draws the frames (the ffmpeg program encodes them).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
+# Sanitizer build of everything (library, CLI, tests): scripts/sanitize.sh runs the test suite with it.
+option(VOCALIP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(VOCALIP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Where the acoustic model and dictionaries live on Debian; overridable at run time (see README).
 set(VOCALIP_POCKETSPHINX_MODEL_DIR "/usr/share/pocketsphinx/model/en-us" CACHE PATH "pocketsphinx-en-us model")
 set(VOCALIP_MECAB_DIC_DIR "/var/lib/mecab/dic/open-jtalk/naist-jdic" CACHE PATH "Open JTalk MeCab dictionary")
