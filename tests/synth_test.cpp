@@ -320,6 +320,17 @@ TEST(Synthesis, VeryShortAndVeryLongVowelsStayFiniteAndALongVowelHolds) {
   for (double time : {0.8, 1.4, 2.0}) EXPECT_GT(r.motion.trajectory.at(time).height, 0.4) << time;  // held, not relaxed
 }
 
+TEST(Synthesis, ShortVowelsAtTheStartKeepTheirCrossFadeInRange) {
+  // A cross-fade is at least min_overlap long; between two short vowels at the very start of a timeline (a
+  // streaming window cut mid-speech, recognised phones) it reaches before the first unit's start, where that
+  // unit was once not warped: a heap read out of bounds (AddressSanitizer; the suite runs under it in CI).
+  const UnitModel model = made_model();
+  const Timeline t = timeline_of({{0, 0.01, "EH"}, {0.01, 0.05, "IH"}, {0.05, 0.2, "B"}, {0.2, 0.4, "AY"}, {0.4, 1.0, "sil"}});
+  const SynthesisResult r = synthesize(t, model);
+  expect_finite_and_bounded(r);
+  expect_continuous(r);
+}
+
 TEST(Synthesis, VowelToVowelTransitionsBlendBothTargets) {
   const UnitModel model = made_model();
   // Japanese "ai": a then i with no consonant; English AY is a diphthong split the same way.

@@ -274,8 +274,11 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     placed.backoff = found.backoff;
     candidates[i] = found.instances->units;
     if (options.selection == UnitSelection::FirstInstance) candidates[i].resize(1);
-    const double lo = std::min(span.bounds[0], i > 0 && overlaps[i - 1].joined ? overlaps[i - 1].lo : span.bounds[0]);
-    const double hi = std::max(span.bounds[3], i + 1 < n && overlaps[i].joined ? overlaps[i].hi : span.bounds[3]);
+    // Both overlaps whole: an overlap stretched to min_overlap around a very short unit reaches past its
+    // other end.
+    double lo = span.bounds[0], hi = span.bounds[3];
+    for (const Overlap* o : {i > 0 ? &overlaps[i - 1] : nullptr, i + 1 < n ? &overlaps[i] : nullptr})
+      if (o && o->joined) lo = std::min(lo, o->lo), hi = std::max(hi, o->hi);
     for (uint32_t u : candidates[i]) target_costs[i].push_back(target_cost(model.units.at(u), span, options));
     for (uint32_t u : candidates[i])
       warped[i].push_back(warp(model.units.at(u), span.bounds, grid_floor(lo) - 1, grid_ceil(hi) + 1, options.max_stretch));
