@@ -78,7 +78,14 @@ struct StreamingRecogniser::Impl {
     if (ps_start_utt(decoder) < 0) throw Error("internal: PocketSphinx could not start recognition");
   }
   ~Impl() {
-    if (decoder) ps_free(decoder);
+    // PocketSphinx 5prealpha's allphone search keeps the phone list of its last hypothesis until the next one,
+    // and ps_free does not free it: the hypothesis of a fresh utterance (no history) is empty and releases it.
+    if (decoder) {
+      if (!finished) ps_end_utt(decoder);
+      if (ps_start_utt(decoder) >= 0)
+        if (ps_seg_t* none = ps_seg_iter(decoder)) ps_seg_free(none);
+      ps_free(decoder);
+    }
     if (config) cmd_ln_free_r(config);
   }
 
