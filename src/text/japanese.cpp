@@ -294,7 +294,6 @@ std::vector<std::string> split_features(std::string_view feature) {
 // Feature columns of Open JTalk's naist-jdic: part of speech (4), conjugation (2), base form, reading,
 // pronunciation, accent, accent chain rule. Words the dictionary lacks have only the first 7.
 constexpr size_t kPartOfSpeech = 0;
-constexpr size_t kReading = 7;
 constexpr size_t kPronunciation = 8;
 constexpr size_t kAccent = 9;  // "nucleus/morae": the mora (1-based) where the pitch falls, 0 for none
 
