@@ -4,6 +4,7 @@
 #include <sndfile.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -146,6 +147,21 @@ TEST(Audio, ReadsOggVorbis) {
   EXPECT_NEAR(audio.duration(), 1.0, 0.005);  // Vorbis pads to its block size
   EXPECT_NEAR(zero_crossing_frequency(audio), kToneHz, 3.0);
   EXPECT_NEAR(peak(audio), 0.5, 0.05);  // lossy
+}
+
+TEST(Audio, DamagedOggVorbisIsAOneLineError) {
+  // fuzz/findings/audio_libsndfile_vorbis_open_leak: libsndfile refuses it (and leaks inside, see the findings
+  // README); vocalip reports the file as unreadable audio.
+  const std::filesystem::path damaged = std::filesystem::path(VOCALIP_SOURCE_DIR) / "fuzz/findings/audio_libsndfile_vorbis_open_leak";
+  try {
+    load_audio(damaged);
+    FAIL() << "a damaged Ogg file was read";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("not an audio file that can be read"), std::string::npos) << message;
+    EXPECT_NE(message.find("audio_libsndfile_vorbis_open_leak"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
 }
 
 TEST(Audio, ReadsFloatWav) {
