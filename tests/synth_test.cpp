@@ -309,6 +309,14 @@ TEST(Synthesis, ShortLeadingAndTrailingPausesStartAndEndAtRest) {
     EXPECT_EQ(track.back(), 0.0);
   }
   EXPECT_GT(r.weights.weights[0][static_cast<size_t>(std::lround(0.3 * 30))], 0.3);  // the AA opens
+
+  // A window cut from a stream is not at rest at its edges: the speech goes on beyond them.
+  SynthesisOptions window;
+  window.motion.rest_at_start = window.blend.rest_at_start = false;
+  window.motion.rest_at_end = window.blend.rest_at_end = false;
+  const SynthesisResult cut = synthesize(t, model, window);
+  expect_finite_and_bounded(cut);
+  EXPECT_GT(cut.weights.weights[0].front(), 0.05);
 }
 
 TEST(Synthesis, VeryShortAndVeryLongVowelsStayFiniteAndALongVowelHolds) {

@@ -127,6 +127,9 @@ struct StreamingLipSync::Impl {
     size_t first_frame = 0;
     const Timeline timeline = window(std::max(0.0, frame_time(from) - options.history), end_of_audio, first_frame);
     SynthesisOptions synthesis = options.synthesis;
+    // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
+    synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;
+    synthesis.motion.rest_at_end = synthesis.blend.rest_at_end = finished;
     std::vector<std::vector<double>> weights(targets.size());
     std::vector<LipSample> lip;
     if (!timeline.segments.empty() && has_vowel(timeline)) {

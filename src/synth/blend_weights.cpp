@@ -274,10 +274,10 @@ double quantile(std::vector<double> values, double q) {
 
 // The closure gain at times start + k / rate, k < count: the product of closure_factor over the bilabial
 // segments (1 everywhere if closing is off), and a rise from 0 over a leading pause and fall to 0 over a
-// trailing one, so that the mouth is at rest where the timeline starts and ends (a clip never opens or
-// closes on an open mouth), however far a Gaussian reaches.
+// trailing one (where the options say the utterance starts and ends), so that the mouth is at rest there (a
+// clip never opens or closes on an open mouth), however far a Gaussian reaches.
 std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, double start, double rate, size_t count,
-                                  bool close) {
+                                  const BlendOptions& options) {
   std::vector<double> gain(count, 1.0);
   if (segments.empty()) return gain;
   auto time_of = [&](size_t k) { return start + static_cast<double>(k) / rate; };
@@ -286,10 +286,10 @@ std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, dou
   const double rest = count > 0 ? std::min(back.end, time_of(count - 1)) : back.end;
   for (size_t k = 0; k < count; ++k) {
     const double t = time_of(k);
-    if (front.group == kPause && t < front.end && front.end > front.start) gain[k] *= raised_cosine((t - front.start) / (front.end - front.start));
-    if (back.group == kPause && t > back.start && rest > back.start) gain[k] *= raised_cosine((rest - t) / (rest - back.start));
+    if (options.rest_at_start && front.group == kPause && t < front.end && front.end > front.start) gain[k] *= raised_cosine((t - front.start) / (front.end - front.start));
+    if (options.rest_at_end && back.group == kPause && t > back.start && rest > back.start) gain[k] *= raised_cosine((rest - t) / (rest - back.start));
   }
-  if (!close) return gain;
+  if (!options.close_bilabials) return gain;
   for (const BlendSegment& s : segments) {
     if (s.group != "bilabial") continue;
     const PhoneSegment bilabial{s.start, s.end, {}, {}};
@@ -354,7 +354,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
   LipTrajectory trajectory{estimate.start_time, estimate.sample_rate / static_cast<double>(stride), {}};
   for (size_t k = 0; k < estimate.samples.size(); k += stride) trajectory.samples.push_back(estimate.samples[k]);
   const std::vector<double> fit_gain = closure_gains(segments, trajectory.start_time, trajectory.sample_rate,
-                                                     trajectory.samples.size(), options.close_bilabials);
+                                                     trajectory.samples.size(), options);
   const double reach = kSupportSigmas * options.max_sigma;
   // Windows meet in the middle of pauses long enough that no Gaussian of one reaches a sample of the next:
   // fitting them one by one is then exactly the fit of the whole.
@@ -403,7 +403,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
   for (const BlendTarget& t : targets) out.weights.targets.push_back(t.name);
   const size_t frames = static_cast<size_t>(std::floor(duration * fps + 1e-9)) + 1;
   out.weights.weights.assign(targets.size(), std::vector<double>(frames, 0.0));
-  const std::vector<double> frame_gain = closure_gains(segments, 0, fps, frames, options.close_bilabials);
+  const std::vector<double> frame_gain = closure_gains(segments, 0, fps, frames, options);
   for (size_t w = 0; w < windows.size(); ++w) {
     const size_t begin = w == 0 ? 0 : sample_index(trajectory, splits[w - 1]);
     const size_t end = w == splits.size() ? trajectory.samples.size() : sample_index(trajectory, splits[w]);

@@ -58,6 +58,10 @@ struct BlendOptions {
   // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
   // the Gaussians to the lips as closed, instead of cutting them down afterwards.
   bool close_bilabials = true;
+  // The weights rise from 0 over a leading pause / fall to 0 over a trailing one (as LipMotionOptions'
+  // rest_at_start / rest_at_end: false for a window cut from a longer stream).
+  bool rest_at_start = true;
+  bool rest_at_end = true;
   int max_iterations = 20;
 };
 

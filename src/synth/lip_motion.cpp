@@ -198,7 +198,7 @@ ScaleProblem scale_problem(const std::vector<OverlapTerms>& terms, const std::ve
 // Fills the grid points no unit covers: from the last covered value the mouth relaxes to neutral, and from
 // neutral it moves to the next covered value, each within relax_seconds (or the gap, if shorter).
 void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& covered, long first_index,
-                     double relax_seconds) {
+                     double relax_seconds, bool rest_at_start, bool rest_at_end) {
   const size_t n = values.size();
   size_t k = 0;
   while (k < n) {
@@ -214,10 +214,10 @@ void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& co
     // At the start and end of the timeline the mouth is at rest: a leading or trailing pause moves between
     // neutral and the speech within its own length.
     const double t_first = grid_time(first_index), t_last = grid_time(first_index + static_cast<long>(n) - 1);
-    const double relax = has_before && has_after ? std::min(relax_seconds, t_after - t_before)
-                         : has_after             ? std::min(relax_seconds, t_after - t_first)
-                         : has_before            ? std::min(relax_seconds, t_last - t_before)
-                                                 : relax_seconds;
+    const double relax = has_before && has_after        ? std::min(relax_seconds, t_after - t_before)
+                         : has_after && rest_at_start  ? std::min(relax_seconds, t_after - t_first)
+                         : has_before && rest_at_end   ? std::min(relax_seconds, t_last - t_before)
+                                                       : relax_seconds;
     const LipSample before = has_before ? values[k - 1] : LipSample{};
     const LipSample after = has_after ? values[end] : LipSample{};
     for (size_t g = k; g < end; ++g) {
@@ -330,7 +330,7 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     covered[g] = weight[g] > 1e-9;
     if (covered[g]) sum[g] = {sum[g].width / weight[g], sum[g].height / weight[g]};
   }
-  relax_in_pauses(sum, covered, first, options.relax_seconds);
+  relax_in_pauses(sum, covered, first, options.relax_seconds, options.rest_at_start, options.rest_at_end);
   motion.trajectory = {grid_time(first), kLipMotionRate, std::move(sum)};
   if (options.enforce_bilabial_closure)
     motion.enforced_closures = enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height);

@@ -50,6 +50,11 @@ struct LipMotionOptions {
   // pauses (30-60 ms) the aligner puts between words spoken in one breath: the mouth does not relax there.
   double min_overlap = 0.1;
   double relax_seconds = 0.5;  // s: from any opening to neutral in a pause (GRID speakers relax slowly)
+  // The timeline's first / last segment is where the utterance starts / ends: a pause there moves between
+  // neutral and the speech within its own length, so the mouth is at rest at the very start / end. False
+  // for a window cut from a longer stream (streaming), where the speech goes on beyond it.
+  bool rest_at_start = true;
+  bool rest_at_end = true;
   // Bilabials must close the mouth. The units carry the closure where the data does; where the estimate
   // stays above closed_height through a p/b/m segment, its height is pulled to 0 over the segment's middle.
   bool enforce_bilabial_closure = true;
