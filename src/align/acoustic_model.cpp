@@ -45,9 +45,7 @@ namespace {
 constexpr float kImpossible = std::numeric_limits<float>::infinity();
 constexpr int kWordPositions = 4;
 
-// PocketSphinx logs every step to stderr, which belongs to the user. Its log is dropped, except that the
-// last error is kept to explain a failure.
-thread_local std::string last_pocketsphinx_error;
+thread_local std::string last_error;
 
 void remember_errors(void*, err_lvl_t level, const char* format, ...) {
   if (level < ERR_ERROR) return;
@@ -56,9 +54,8 @@ void remember_errors(void*, err_lvl_t level, const char* format, ...) {
   va_start(args, format);
   std::vsnprintf(text, sizeof text, format, args);
   va_end(args);
-  last_pocketsphinx_error = text;
-  while (!last_pocketsphinx_error.empty() && std::isspace(static_cast<unsigned char>(last_pocketsphinx_error.back())))
-    last_pocketsphinx_error.pop_back();
+  last_error = text;
+  while (!last_error.empty() && std::isspace(static_cast<unsigned char>(last_error.back()))) last_error.pop_back();
 }
 
 std::string model_file(const std::filesystem::path& dir, const char* name) {
@@ -148,6 +145,13 @@ constexpr int kLiveFeatureFrames = 16;
 // sentence). On held-out GRID sentences a prior of 300 or 1000 frames aligns as well (within 1 %).
 constexpr int kCepstralPriorFrames = CMN_WIN;
 
+void capture_pocketsphinx_log() {
+  err_set_callback(remember_errors, nullptr);
+  err_set_logfp(nullptr);
+}
+
+const std::string& last_pocketsphinx_error() { return last_error; }
+
 struct AcousticModel::Pocketsphinx {
   cmd_ln_t* config = nullptr;
   logmath_t* logmath = nullptr;
@@ -168,7 +172,7 @@ struct AcousticModel::Pocketsphinx {
 };
 
 AcousticModel::AcousticModel(const std::filesystem::path& dir) {
-  err_set_callback(remember_errors, nullptr);
+  capture_pocketsphinx_log();
   read_model_definition(model_file(dir, "mdef"));
   start_pocketsphinx(dir, false);
   read_transition_matrices(model_file(dir, "transition_matrices"));
@@ -193,7 +197,7 @@ void AcousticModel::start_pocketsphinx(const std::filesystem::path& dir, bool al
     throw Error("cannot read " + (dir / "feat.params").string());
   ps.logmath = logmath_init(cmd_ln_float_r(ps.config, "-logbase"), 0, FALSE);
   ps.acmod = ps.logmath ? acmod_init(ps.config, ps.logmath, nullptr, nullptr) : nullptr;
-  if (!ps.acmod) throw Error("cannot load the acoustic model in " + dir.string() + " (" + last_pocketsphinx_error + ")");
+  if (!ps.acmod) throw Error("cannot load the acoustic model in " + dir.string() + " (" + last_pocketsphinx_error() + ")");
   acmod_set_grow(ps.acmod, TRUE);
   if (cmd_ln_int_r(ps.config, "-frate") != int(std::lround(1 / kFrameSeconds)))
     throw Error("acoustic model in " + dir.string() + " does not use 100 frames per second");

@@ -33,6 +33,12 @@ struct PhoneHmm {
 
 inline constexpr double kFrameSeconds = 0.010;  // the model's frame shift (feat.params: -frate 100)
 
+// PocketSphinx logs every step (and ps_init its whole configuration) to stderr, which belongs to the user:
+// this drops its log for the whole process and keeps only the last error, per thread, to explain a failure.
+// Called before any PocketSphinx object is made here; repeated calls are harmless.
+void capture_pocketsphinx_log();
+const std::string& last_pocketsphinx_error();
+
 class AcousticModel {
  public:
   explicit AcousticModel(const std::filesystem::path& model_dir);  // throws Error

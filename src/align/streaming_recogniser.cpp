@@ -6,8 +6,6 @@
 #include <sphinxbase/feat.h>
 
 #include <algorithm>
-#include <cstdarg>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -21,18 +19,6 @@ using align::kFrameSeconds;
 
 constexpr double kRestartAfterSeconds = 10;  // a recognition utterance this long restarts at its next pause
 constexpr double kLongestUtteranceSeconds = 30;
-
-// PocketSphinx's log belongs to nobody here; its last error explains a failure.
-thread_local std::string last_error;
-void keep_errors(void*, err_lvl_t level, const char* format, ...) {
-  if (level < ERR_ERROR) return;
-  char text[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(text, sizeof text, format, args);
-  va_end(args);
-  last_error = text;
-}
 
 // Noise and silence models ("SIL", "+NSN+", ...) are pauses.
 std::string phone_of(const char* name) {
@@ -57,8 +43,7 @@ struct StreamingRecogniser::Impl {
   bool finished = false;
 
   explicit Impl(const AlignerOptions& options) {
-    err_set_callback(keep_errors, nullptr);
-    err_set_logfp(nullptr);  // else ps_init prints its whole configuration on stderr
+    align::capture_pocketsphinx_log();
     const std::filesystem::path dir = acoustic_model_directory(options);
     const std::filesystem::path lm = dir.parent_path() / "en-us-phone.lm.bin";
     if (!std::filesystem::exists(dir / "mdef") || !std::filesystem::exists(lm))
@@ -70,7 +55,7 @@ struct StreamingRecogniser::Impl {
     config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", dir.c_str(), "-allphone", lm.c_str(), "-allphone_ci", "yes",
                          "-backtrace", "no", "-beam", "1e-20", "-pbeam", "1e-20", "-lw", "2.0", "-remove_silence", "no", nullptr);
     decoder = config ? ps_init(config) : nullptr;
-    if (!decoder) throw Error("cannot load the phone recogniser from " + dir.string() + " (" + last_error + ")");
+    if (!decoder) throw Error("cannot load the phone recogniser from " + dir.string() + " (" + align::last_pocketsphinx_error() + ")");
     window_centre_offset = cmd_ln_float_r(config, "-wlen") / 2;
     cmn_t* cmn = ps_get_feat(decoder)->cmn_struct;  // its prior counts as CMN_WIN frames, updated every frame
     for (int i = 0; i < cmn->veclen; ++i) cmn->sum[i] = cmn->cmn_mean[i] * CMN_WIN;
@@ -145,7 +130,7 @@ void StreamingRecogniser::push(std::span<const std::int16_t> samples) {
   if (s.finished) throw Error("internal: audio pushed into a stream after its end");
   if (samples.empty()) return;
   if (ps_process_raw(s.decoder, samples.data(), samples.size(), FALSE, FALSE) < 0)
-    throw Error("internal: PocketSphinx's phone recognition failed (" + last_error + ")");
+    throw Error("internal: PocketSphinx's phone recognition failed (" + align::last_pocketsphinx_error() + ")");
   cmn_live_update(ps_get_feat(s.decoder)->cmn_struct);
   s.fed_samples += samples.size();
 }
