@@ -244,6 +244,11 @@ TEST(ModelFile, RoundTripsExactlyAndDeterministically) {
   EXPECT_FALSE(std::filesystem::exists(dir / "m.vlm.tmp"));
 }
 
+TEST(ModelFile, FramingAPayloadGivesTheFileBack) {
+  const std::string file = serialize_model(train_model(synthetic_corpus()));
+  EXPECT_EQ(frame_model_payload(std::string_view(file).substr(20)), file);  // after the 20-byte header
+}
+
 TEST(ModelFile, DamagedFilesAreRejectedWithTheReason) {
   const std::string bytes = serialize_model(train_model(synthetic_corpus()));
   auto message = [](const std::string& b) { return error_of([&] { parse_model(b, "m.vlm"); }); };

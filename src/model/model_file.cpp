@@ -179,12 +179,16 @@ std::string serialize_model(const UnitModel& model) {
     w.count(inst.units.size());
     for (uint32_t i : inst.units) w.u32(i);
   }
-  std::string payload = w.payload();
+  return frame_model_payload(w.payload());
+}
+
+std::string frame_model_payload(std::string_view payload) {
   std::string out(kMagic);
   put_u32(out, kModelFormatVersion);
   put_u32(out, static_cast<uint32_t>(payload.size()));
   put_u32(out, crc32(payload));
-  return out + payload;
+  out += payload;
+  return out;
 }
 
 UnitModel parse_model(std::string_view bytes, std::string_view source_name) {
