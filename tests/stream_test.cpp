@@ -48,16 +48,21 @@ Utterance grid_held_out(size_t which) {
   return {to_pcm(audio.samples), grid_transcript(id.transcript), audio.duration()};
 }
 
-std::vector<StreamFrame> stream(const Utterance& u, size_t chunk, const StreamOptions& options = {}) {
-  StreamingLipSync sync(default_model(), u.transcript, options);
+// Every frame of the stream, the audio pushed in pieces of `chunk` samples, then finished.
+std::vector<StreamFrame> stream_all(StreamingLipSync& sync, const std::vector<std::int16_t>& pcm, size_t chunk) {
   std::vector<StreamFrame> frames;
-  for (size_t i = 0; i < u.pcm.size(); i += chunk) {
-    auto out = sync.push(std::span(u.pcm).subspan(i, std::min(chunk, u.pcm.size() - i)));
+  for (size_t i = 0; i < pcm.size(); i += chunk) {
+    auto out = sync.push(std::span(pcm).subspan(i, std::min(chunk, pcm.size() - i)));
     frames.insert(frames.end(), out.begin(), out.end());
   }
   auto out = sync.finish();
   frames.insert(frames.end(), out.begin(), out.end());
   return frames;
+}
+
+std::vector<StreamFrame> stream(const Utterance& u, size_t chunk, const StreamOptions& options = {}) {
+  StreamingLipSync sync(default_model(), u.transcript, options);
+  return stream_all(sync, u.pcm, chunk);
 }
 
 Audio as_audio(const std::vector<std::int16_t>& pcm) {
@@ -171,14 +176,7 @@ TEST(Stream, WithoutTextPhonesAreRecognised) {
     const Utterance u = grid_held_out(which);
     auto recognised = [&](size_t chunk) {
       StreamingLipSync sync(default_model());
-      std::vector<StreamFrame> frames;
-      for (size_t i = 0; i < u.pcm.size(); i += chunk) {
-        auto out = sync.push(std::span(u.pcm).subspan(i, std::min(chunk, u.pcm.size() - i)));
-        frames.insert(frames.end(), out.begin(), out.end());
-      }
-      auto out = sync.finish();
-      frames.insert(frames.end(), out.begin(), out.end());
-      return frames;
+      return stream_all(sync, u.pcm, chunk);
     };
     const std::vector<StreamFrame> frames = recognised(160), whole = recognised(u.pcm.size());
     ASSERT_EQ(frames.size(), whole.size());
@@ -229,9 +227,7 @@ TEST(Stream, WithoutTextLongStreamsKeepTheirTimesAcrossRecognitionRestarts) {
   }
   ASSERT_GT(joined.pcm.size(), size_t(18 * kAlignSampleRate));
   StreamingLipSync sync(default_model());
-  for (size_t i = 0; i < joined.pcm.size(); i += 1600)
-    sync.push(std::span(joined.pcm).subspan(i, std::min<size_t>(1600, joined.pcm.size() - i)));
-  sync.finish();
+  stream_all(sync, joined.pcm, 1600);
   const Timeline offline = Aligner().align(as_audio(joined.pcm), joined.transcript);
   const double end = double(joined.pcm.size()) / kAlignSampleRate;
   EXPECT_GT(shared_speech(sync.timeline(), offline, 0, 10), 0.8);
