@@ -322,6 +322,8 @@ void set_option(SynthesisOptions& o, const std::string& assignment) {
   if (auto it = options.find(name); it != options.end()) *it->second = value;
   else if (name == "enforce_bilabial_closure") o.motion.enforce_bilabial_closure = value != 0;
   else if (name == "close_bilabials") o.blend.close_bilabials = value != 0;
+  else if (name == "coarticulate_consonants") o.blend.coarticulate_consonants = value != 0;
+  else if (name == "max_iterations") o.blend.max_iterations = static_cast<int>(value);
   else throw Error("--set: unknown option '" + name + "'");
 }
 
@@ -418,7 +420,8 @@ int main(int argc, char** argv) {
     SynthesisOptions ours;
     ours.fps = kEvaluationFps;
     for (const std::string& setting : settings) set_option(ours, setting);
-    SynthesisOptions first_instance = ours, gradient_descent = ours, no_enforcement = ours;
+    SynthesisOptions first_instance = ours, gradient_descent = ours, no_enforcement = ours, vowels_only = ours;
+    vowels_only.blend.coarticulate_consonants = false;
     first_instance.motion.selection = UnitSelection::FirstInstance;
     gradient_descent.motion.solver = ScaleSolver::GradientDescent;
     no_enforcement.motion.enforce_bilabial_closure = false, no_enforcement.blend.close_bilabials = false;
@@ -429,6 +432,7 @@ int main(int argc, char** argv) {
         {"ablation: no unit selection", [&](const Timeline& t) { return from_synthesis(t, model, first_instance); }},
         {"ablation: gradient descent", [&](const Timeline& t) { return from_synthesis(t, model, gradient_descent); }},
         {"ablation: no closure enforcement", [&](const Timeline& t) { return from_synthesis(t, model, no_enforcement); }},
+        {"ablation: Gaussians in vowels only", [&](const Timeline& t) { return from_synthesis(t, model, vowels_only); }},
     };
 
     std::printf("Synthesis accuracy on the GRID %s, forced-aligned timelines (model: %zu aligned training utterances of s1, "

@@ -238,14 +238,50 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
     squared += std::pow(shown.samples[k].height - x.samples[k].height, 2) + std::pow(shown.samples[k].width - x.samples[k].width, 2);
   EXPECT_LT(std::sqrt(squared / shown.samples.size()), 0.02);
   EXPECT_LT(shown.at(0.475).height, 1e-6);  // closed at the middle of the bilabial
-  // Each Gaussian stays in a segment of its own target.
+  // Each Gaussian stays in a segment of its own target, or in a consonant next to one (the consonants' own
+  // Gaussians, and the vowels' reaching into them); none in a pause.
   for (const GaussianComponent& g : fit.components) {
-    const auto in = std::find_if(segments.begin(), segments.end(), [&](const BlendSegment& s) { return g.centre >= s.start && g.centre <= s.end && s.group == targets[g.target].name; });
-    EXPECT_NE(in, segments.end()) << targets[g.target].name << " at " << g.centre;
+    const std::string& own = targets[g.target].name;
+    bool allowed = false;  // by a segment it is in (a centre on a boundary is in both)
+    for (size_t i = 0; i < segments.size(); ++i) {
+      if (g.centre < segments[i].start || g.centre > segments[i].end) continue;
+      const bool next_to_own = (i > 0 && segments[i - 1].group == own) || (i + 1 < segments.size() && segments[i + 1].group == own);
+      allowed = allowed || segments[i].group == own || (segments[i].group != "sil" && next_to_own);
+    }
+    EXPECT_TRUE(allowed) << own << " at " << g.centre;
     EXPECT_GE(g.sigma, BlendOptions{}.min_sigma - 1e-12);
     EXPECT_LE(g.sigma, BlendOptions{}.max_sigma + 1e-12);
     EXPECT_GE(g.amplitude, 0.0);
   }
+}
+
+TEST(BlendWeights, ConsonantsBetweenVowelsKeepTheMouthOpen) {
+  // The lips hold "a" through a long s between two a's, as they do in speech. The vowels' Gaussians alone
+  // can reach into the s only by leaving their vowels short; the consonants' own Gaussian, of the vowel
+  // they lead into, holds the opening.
+  const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"i", {0.6, 0.3}, {"i"}}};
+  const std::vector<BlendSegment> segments = {{0, 0.3, "sil"}, {0.3, 0.42, "a"}, {0.42, 0.72, "coronal"}, {0.72, 0.84, "a"}, {0.84, 1.2, "sil"}};
+  LipTrajectory x{0, kLipMotionRate, {}};
+  for (int k = 0; k <= 120; ++k) {
+    const double t = k / kLipMotionRate;
+    const double open = t < 0.3 || t > 0.84 ? 0.0 : 1.0;  // the edges fall within the rest ramps
+    x.samples.push_back({0.2 * open, 0.8 * open});
+  }
+  BlendOptions without;
+  without.coarticulate_consonants = false;
+  const LipTrajectory shown = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.2).weights, targets);
+  const LipTrajectory without_them = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.2, without).weights, targets);
+  double lowest = 1, error = 0, error_without = 0;
+  for (int k = 30; k <= 84; ++k) {
+    const double t = k / 100.0;
+    if (t >= 0.42 && t <= 0.72) lowest = std::min(lowest, shown.at(t).height);
+    error += std::pow(shown.at(t).height - 0.8, 2), error_without += std::pow(without_them.at(t).height - 0.8, 2);
+  }
+  EXPECT_GT(lowest, 0.7);  // of 0.8 through the s
+  EXPECT_LT(error, 0.7 * error_without);  // over the whole word (0.093 vs 0.131 RMS when written)
+  // It is the coming vowel's target: "i" stays out.
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.2);
+  for (double w : fit.weights.weights[1]) EXPECT_EQ(w, 0.0);
 }
 
 TEST(BlendWeights, BilabialClosureLeavesTargetsMadeForBilabialsOpen) {

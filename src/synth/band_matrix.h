@@ -11,7 +11,11 @@ class SymmetricBandMatrix {
  public:
   SymmetricBandMatrix(size_t size, size_t band) : size_(size), band_(band), data_(size * (band + 1), 0.0) {}
   size_t size() const { return size_; }
-  void set_zero() { std::fill(data_.begin(), data_.end(), 0.0); }
+  // All zero, with a new band (keeping the storage where it is large enough).
+  void set_zero(size_t band) {
+    band_ = band;
+    data_.assign(size_ * (band + 1), 0.0);
+  }
   size_t band() const { return band_; }
   // Lower triangle: requires column <= row <= column + band.
   double& at(size_t row, size_t column) { return data_[row * (band_ + 1) + (row - column)]; }

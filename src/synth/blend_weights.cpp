@@ -13,7 +13,7 @@ namespace vocalip {
 namespace {
 
 // A Gaussian is cut where it has fallen to exp(-8) ~ 3e-4 of its amplitude: that keeps the Jacobian banded.
-constexpr double kSupportSigmas = 4;
+constexpr double kSupportSigmas = 3.5;
 // Keeps an amplitude determined where its Gaussian hardly changes the lips (tiny K_n, or a neighbour that
 // explains the same stretch): such amplitudes shrink to 0 instead of drifting.
 constexpr double kAmplitudeRidge = 1e-4;
@@ -75,7 +75,7 @@ class WindowFit {
     if (components.empty()) return;
     start_amplitudes(components);
     const size_t size = 3 * components.size();
-    SymmetricBandMatrix normal(size, std::min(size - 1, 3 * component_band(components) + 2)), damped = normal;
+    SymmetricBandMatrix normal(size, 0), damped = normal;
     std::vector<double> rhs, step, diagonal(size);
     std::vector<LipSample> model, trial_model;
     std::vector<Component> trial;
@@ -126,7 +126,7 @@ class WindowFit {
   // With centres and widths fixed, the model is linear in the amplitudes: one banded least-squares solve.
   void start_amplitudes(std::vector<Component>& components) const {
     const size_t n = components.size();
-    SymmetricBandMatrix normal(n, std::min(n - 1, component_band(components)));
+    SymmetricBandMatrix normal(n, std::min(n - 1, interaction_band(components)));
     std::vector<double> rhs(n, 0.0);
     std::vector<std::pair<size_t, double>> active;
     size_t first_candidate = 0;
@@ -153,13 +153,18 @@ class WindowFit {
     }
   }
 
-  // How many components apart two can be and still touch the same sample.
-  size_t component_band(const std::vector<Component>& components) const {
-    size_t band = 0, h = 0;
+  // How many components apart two can be and still touch the same sample, where they are now. (Components
+  // are ordered by the lower bound of their centres; bounding by where they could be instead makes the band,
+  // and the cost of the solve, larger.)
+  size_t interaction_band(const std::vector<Component>& components) const {
+    size_t band = 0;
     for (size_t g = 0; g < components.size(); ++g) {
-      h = std::max(h, g);
-      while (h + 1 < components.size() && components[h + 1].lo - max_reach_ <= components[g].hi + max_reach_) ++h;
-      band = std::max(band, h - g);
+      const double lo = components[g].centre - kSupportSigmas * components[g].sigma;
+      const double hi = components[g].centre + kSupportSigmas * components[g].sigma;
+      for (size_t h = g + 1; h < components.size() && components[h].lo - max_reach_ <= hi; ++h) {
+        const Component& c = components[h];
+        if (c.centre - kSupportSigmas * c.sigma <= hi && c.centre + kSupportSigmas * c.sigma >= lo) band = std::max(band, h - g);
+      }
     }
     return band;
   }
@@ -199,7 +204,7 @@ class WindowFit {
   void normal_equations(const std::vector<Component>& components, const std::vector<LipSample>& model,
                         SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
     rhs.assign(3 * components.size(), 0.0);
-    normal.set_zero();
+    normal.set_zero(std::min(rhs.size() - 1, 3 * interaction_band(components) + 2));
     const double d2 = options_.loss_scale * options_.loss_scale;
     // Chain factors of the logistic maps: d(A, p, sigma) / d(alpha, beta, gamma).
     std::vector<std::array<double, 3>> chain(components.size());
@@ -301,6 +306,30 @@ std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, dou
   return gain;
 }
 
+// The target of a vowel segment, or -1.
+long target_index(const std::vector<BlendTarget>& targets, const std::string& group) {
+  for (size_t n = 0; n < targets.size(); ++n)
+    if (targets[n].name == group) return static_cast<long>(n);
+  return -1;
+}
+
+// A consonant no target is made for (a rig's own closed-mouth shape can be made for bilabials): the
+// lips there are on their way between vowels (BlendOptions::coarticulate_consonants).
+bool between_vowels(const BlendSegment& segment, const std::vector<BlendTarget>& targets) {
+  if (segment.group == kPause) return false;
+  for (const BlendTarget& t : targets)
+    if (t.name == segment.group || std::find(t.groups.begin(), t.groups.end(), segment.group) != t.groups.end()) return false;
+  return true;
+}
+
+// The target of the Gaussian of the consonants segments[first, last]: the vowel they lead into, or, before
+// a pause or the end, the vowel they follow; -1 if neither is there.
+long coarticulated_target(const std::vector<BlendSegment>& segments, const std::vector<BlendTarget>& targets, size_t first, size_t last) {
+  if (last + 1 < segments.size())
+    if (const long n = target_index(targets, segments[last + 1].group); n >= 0) return n;
+  return first > 0 ? target_index(targets, segments[first - 1].group) : -1;
+}
+
 size_t sample_index(const LipTrajectory& x, double t) {
   const double pos = std::ceil((t - x.start_time) * x.sample_rate - 1e-9);
   return static_cast<size_t>(std::clamp(pos, 0.0, static_cast<double>(x.samples.size())));
@@ -372,28 +401,39 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
       if (t.name == segments[i].group) return 0.0;
     return options.consonant_reach * (segments[i].end - segments[i].start);
   };
+  auto add = [&](size_t window, size_t n, double lo, double hi, double centre, double sigma) {
+    const BlendTarget& target = targets[n];
+    Component c;
+    c.target = n;
+    c.shape = target.shape;
+    c.closes = std::find(target.groups.begin(), target.groups.end(), "bilabial") == target.groups.end();
+    c.lo = lo, c.hi = hi;
+    starts[window].push_back({dot(trajectory.at(centre), target.shape) / dot(target.shape, target.shape), centre, sigma});
+    windows[window].push_back(c);
+  };
   for (size_t i = 0; i < segments.size(); ++i) {
     const BlendSegment& s = segments[i];
     const double length = s.end - s.start;
     const size_t window = static_cast<size_t>(std::upper_bound(splits.begin(), splits.end(), (s.start + s.end) / 2) - splits.begin());
+    if (options.coarticulate_consonants && between_vowels(s, targets)) {
+      size_t last = i;
+      while (last + 1 < segments.size() && between_vowels(segments[last + 1], targets)) ++last;
+      if (const long n = coarticulated_target(segments, targets, i, last); n >= 0) {
+        const double end = segments[last].end;
+        add(window, static_cast<size_t>(n), s.start, end, (s.start + end) / 2, std::max(options.min_sigma, (end - s.start) / 2));
+      }
+      i = last;
+      continue;
+    }
     for (size_t n = 0; n < targets.size(); ++n) {
       const BlendTarget& target = targets[n];
-      const double norm2 = dot(target.shape, target.shape);
-      if (norm2 <= 0 || std::find(target.groups.begin(), target.groups.end(), s.group) == target.groups.end()) continue;
+      if (dot(target.shape, target.shape) <= 0 || std::find(target.groups.begin(), target.groups.end(), s.group) == target.groups.end()) continue;
       const int count = std::max(1, static_cast<int>(std::lround(length / options.gaussian_spacing)));
       const double share = length / count;
       for (int m = 0; m < count; ++m) {
-        Component c;
-        c.target = n;
-        c.shape = target.shape;
-        c.closes = std::find(target.groups.begin(), target.groups.end(), "bilabial") == target.groups.end();
-        c.lo = s.start + m * share;
-        c.hi = c.lo + share;
-        const double centre = (c.lo + c.hi) / 2;
-        if (m == 0 && i > 0) c.lo -= reach_into(i - 1);
-        if (m == count - 1) c.hi += reach_into(i + 1);
-        starts[window].push_back({dot(trajectory.at(centre), target.shape) / norm2, centre, share / 2});
-        windows[window].push_back(c);
+        const double lo = s.start + m * share, hi = lo + share;
+        add(window, n, m == 0 && i > 0 ? lo - reach_into(i - 1) : lo, m == count - 1 ? hi + reach_into(i + 1) : hi,
+            (lo + hi) / 2, share / 2);
       }
     }
   }

@@ -54,6 +54,13 @@ struct BlendOptions {
   // lips anticipate and carry over vowels through consonants (development: shown height r 0.784 at 0, 0.790
   // at 0.5, 0.789 at 1; width r 0.368, 0.365, 0.382).
   double consonant_reach = 1;
+  // Every run of consonants between vowels also gets one Gaussian of its own, of the vowel it leads into (of
+  // the vowel it follows where a pause or the end comes next): the lips shape the coming vowel through the
+  // consonants before it (anticipatory coarticulation), and without these the weights sag between vowels
+  // where the lips stay open (development: shown height r 0.790 -> 0.805, width r 0.374 -> 0.375; one per
+  // consonant instead of per run: 0.806 / 0.370 at 1.3 times the cost; of the vowel the consonants follow:
+  // 0.807 / 0.371; of both vowels: 0.775 / 0.366).
+  bool coarticulate_consonants = true;
   // The weights of targets not made for bilabials fall to 0 over the middle of every p/b/m segment
   // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
   // the Gaussians to the lips as closed, instead of cutting them down afterwards.
