@@ -7,6 +7,7 @@
 // this one run.
 //
 //   synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR] [--set NAME=VALUE ...]
+//                      [--grid-eval DIR]
 //
 // --development is for choosing parameters without looking at the validation split: it trains on the
 // training split minus every 10th utterance (positions 4, 14, ...) and evaluates on those only. --set changes
@@ -24,7 +25,14 @@
 // height and of width, for the estimated trajectory (eq. 1) and for the one the weights show (sum K_n w_n,
 // eq. 2); closure rate: the share of p/b/m segments whose height, within one video frame of the segment,
 // reaches the closed level (the 90th percentile of the measured heights in relaxed pauses of the training
-// split: as closed as the mouth is in silence). data/grid-eval is never read.
+// split: as closed as the mouth is in silence).
+//
+// --grid-eval DIR (../shared/data/grid-eval) adds the final measurement on the evaluation set, which is
+// reserved for that: never for training or for choosing parameters (refused with --development and --set).
+// Its utterances that kept their video (unseen speakers s4 and s30, held-back s1 sentences) are captured by
+// vocalip's own lip capture (capture/video_capture.h: the quantity the GRID lip CSVs hold) and forced-aligned
+// from the video's audio and the GRID transcript; each unseen speaker is normalised with its own neutral and range, s1
+// with the model's. Otherwise data/grid-eval is never read.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,6 +46,7 @@
 #include <vector>
 
 #include "align/aligner.h"
+#include "capture/video_capture.h"
 #include "core/error.h"
 #include "labels/labels.h"
 #include "model/default_model.h"
@@ -293,6 +302,32 @@ std::vector<TrainingUtterance> load_all(const std::filesystem::path& grid, const
   return out;
 }
 
+// The utterances of one speaker of the evaluation set that kept their video: lips captured from the video,
+// timeline forced-aligned from the video's audio and the words of the GRID alignment (as `vocalip capture`).
+std::vector<TrainingUtterance> load_evaluation_speaker(const std::filesystem::path& speaker_dir) {
+  std::vector<std::filesystem::path> videos;
+  for (const auto& entry : std::filesystem::directory_iterator(speaker_dir / "video"))
+    if (entry.path().extension() == ".mpg") videos.push_back(entry.path());
+  std::sort(videos.begin(), videos.end());
+  std::vector<TrainingUtterance> out;
+  for (const std::filesystem::path& video : videos) {
+    const std::string id = video.stem().string();
+    std::string words;
+    for (const TimedWord& w : read_grid_alignment(speaker_dir.parent_path(), {speaker_dir.filename().string(), id, ""}))
+      if (!w.phones.empty()) words += (words.empty() ? "" : " ") + w.text;
+    TrainingUtterance u;
+    u.speaker = speaker_dir.filename().string();
+    u.id = id;
+    u.lips = capture_lips(video);
+    Aligner aligner;
+    u.timeline = aligner.align(extract_audio(video), grid_transcript(words));  // on the clock of the capture
+    std::fprintf(stderr, "\rcapturing and aligning grid-eval %s: %zu/%zu", u.speaker.c_str(), out.size() + 1, videos.size());
+    out.push_back(std::move(u));
+  }
+  std::fprintf(stderr, "\n");
+  return out;
+}
+
 size_t flagged(const std::vector<TrainingUtterance>& utterances) {
   return static_cast<size_t>(std::count_if(utterances.begin(), utterances.end(), [](const auto& u) { return u.timeline.low_confidence; }));
 }
@@ -330,7 +365,7 @@ void set_option(SynthesisOptions& o, const std::string& assignment) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache;
+  std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache, evaluation;
   bool development = false, word_timings = true;
   std::vector<std::string> settings;
   for (int i = 1; i < argc; ++i) {
@@ -340,10 +375,15 @@ int main(int argc, char** argv) {
     else if (arg == "--no-word-timings") word_timings = false;
     else if (arg == "--timeline-cache" && i + 1 < argc) cache = argv[++i];
     else if (arg == "--set" && i + 1 < argc) settings.push_back(argv[++i]);
+    else if (arg == "--grid-eval" && i + 1 < argc) evaluation = argv[++i];
     else {
-      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR] [--set NAME=VALUE ...]\n";
+      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR] [--set NAME=VALUE ...] [--grid-eval DIR]\n";
       return 2;
     }
+  }
+  if (!evaluation.empty() && (development || !settings.empty())) {
+    std::cerr << "synthesis_accuracy: --grid-eval is the final measurement, not for --development or --set runs (the evaluation set is never used to choose parameters)\n";
+    return 2;
   }
   if (!settings.empty() && !development) {
     std::cerr << "synthesis_accuracy: --set is for --development runs only (parameters are never tuned on the validation split)\n";
@@ -414,6 +454,26 @@ int main(int argc, char** argv) {
         // The speaker's own neutral and range, by the same code that normalises training speakers.
         const SpeakerModel own = train_model(utterances).speakers.at(0);
         add_set(speaker, std::move(utterances), ids, own);
+      }
+    }
+    if (!evaluation.empty()) {
+      std::vector<std::filesystem::path> speakers;
+      for (const auto& entry : std::filesystem::directory_iterator(evaluation))
+        if (std::filesystem::is_directory(entry.path() / "video")) speakers.push_back(entry.path());
+      std::sort(speakers.begin(), speakers.end());
+      for (const std::filesystem::path& dir : speakers) {
+        std::vector<TrainingUtterance> utterances = load_evaluation_speaker(dir);
+        validation_flagged += flagged(utterances);
+        const std::string speaker = dir.filename().string();
+        const bool seen = speaker == kGridTrainingSpeaker;
+        const SpeakerModel normalisation = seen ? s1 : train_model(utterances).speakers.at(0);
+        const std::string name = "grid-eval " + speaker + (seen ? " (held-back sentences)" : " (unseen speaker)");
+        std::vector<Utterance>& out = sets[name];
+        set_order.push_back(name);
+        for (TrainingUtterance& u : utterances) {
+          Measured m = normalise(u.lips, normalisation);
+          out.push_back({name, std::move(u), std::move(m)});
+        }
       }
     }
 

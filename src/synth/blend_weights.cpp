@@ -79,8 +79,9 @@ class WindowFit {
     std::vector<double> rhs, step, diagonal(size);
     std::vector<LipSample> model, trial_model;
     std::vector<Component> trial;
-    double cost = robust_cost(components, model);
-    normal_equations(components, model, normal, rhs);
+    std::vector<std::vector<double>> bumps, trial_bumps;
+    double cost = robust_cost(components, model, bumps);
+    normal_equations(components, model, bumps, normal, rhs);
     double largest = 0;
     for (size_t i = 0; i < size; ++i) largest = std::max(largest, normal.at(i, i));
     double damping = kInitialDamping * largest, growth = 2;
@@ -103,7 +104,7 @@ class WindowFit {
           for (int j = 0; j < 3; ++j) trial[g].free[j] += step[3 * g + j];
           set_bounded(trial[g]);
         }
-        trial_cost = robust_cost(trial, trial_model);
+        trial_cost = robust_cost(trial, trial_model, trial_bumps);
       }
       const double gain = predicted > 0 ? (cost - trial_cost) / predicted : -1;
       if (gain <= 0) {  // same point, more damping: the normal equations stay
@@ -114,11 +115,12 @@ class WindowFit {
       const bool settled = cost - trial_cost < kRelativeTolerance * cost;
       std::swap(components, trial);
       std::swap(model, trial_model);
+      std::swap(bumps, trial_bumps);
       cost = trial_cost;
       damping *= std::max(1.0 / 3, 1 - std::pow(2 * gain - 1, 3));
       growth = 2;
       if (settled) break;
-      normal_equations(components, model, normal, rhs);
+      normal_equations(components, model, bumps, normal, rhs);
     }
   }
 
@@ -157,10 +159,12 @@ class WindowFit {
   // are ordered by the lower bound of their centres; bounding by where they could be instead makes the band,
   // and the cost of the solve, larger.)
   size_t interaction_band(const std::vector<Component>& components) const {
+    // Supports are whole samples (support()); a sample's worth of margin keeps rounding on the safe side.
+    const double margin = 1 / x_.sample_rate;
     size_t band = 0;
     for (size_t g = 0; g < components.size(); ++g) {
-      const double lo = components[g].centre - kSupportSigmas * components[g].sigma;
-      const double hi = components[g].centre + kSupportSigmas * components[g].sigma;
+      const double lo = components[g].centre - kSupportSigmas * components[g].sigma - margin;
+      const double hi = components[g].centre + kSupportSigmas * components[g].sigma + margin;
       for (size_t h = g + 1; h < components.size() && components[h].lo - max_reach_ <= hi; ++h) {
         const Component& c = components[h];
         if (c.centre - kSupportSigmas * c.sigma <= hi && c.centre + kSupportSigmas * c.sigma >= lo) band = std::max(band, h - g);
@@ -179,12 +183,18 @@ class WindowFit {
     return {lo, hi};
   }
 
-  double robust_cost(const std::vector<Component>& components, std::vector<LipSample>& model) const {
+  // The model of the components at every sample, and each component's Gaussian (closure gain included)
+  // over its support, which normal_equations reuses.
+  double robust_cost(const std::vector<Component>& components, std::vector<LipSample>& model,
+                     std::vector<std::vector<double>>& bumps) const {
     model.assign(end_ - begin_, {});
-    for (const Component& c : components) {
+    bumps.resize(components.size());
+    for (size_t g = 0; g < components.size(); ++g) {
+      const Component& c = components[g];
       const auto [lo, hi] = support(c);
+      sample_gaussian(c, lo, hi, bumps[g]);
       for (size_t k = lo; k < hi; ++k) {
-        const double w = gain(c, k) * c.amplitude * gaussian(x_.time(k), c.centre, c.sigma);
+        const double w = c.amplitude * bumps[g][k - lo];
         model[k - begin_].width += w * c.shape.width;
         model[k - begin_].height += w * c.shape.height;
       }
@@ -202,7 +212,7 @@ class WindowFit {
   // Gauss-Newton normal equations of the reweighted problem, in the free coordinates: H step = rhs, where
   // rhs is minus half the cost's gradient and H (lower band) half its Gauss-Newton Hessian.
   void normal_equations(const std::vector<Component>& components, const std::vector<LipSample>& model,
-                        SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
+                        const std::vector<std::vector<double>>& bumps, SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
     rhs.assign(3 * components.size(), 0.0);
     normal.set_zero(std::min(rhs.size() - 1, 3 * interaction_band(components) + 2));
     const double d2 = options_.loss_scale * options_.loss_scale;
@@ -218,6 +228,8 @@ class WindowFit {
       double u[3];  // d(A phi) / d(alpha, beta, gamma)
     };
     std::vector<Active> active;
+    std::vector<std::pair<size_t, size_t>> supports;
+    for (const Component& c : components) supports.push_back(support(c));
     size_t first_candidate = 0;
     for (size_t k = begin_; k < end_; ++k) {
       const double t = x_.time(k);
@@ -225,9 +237,10 @@ class WindowFit {
       active.clear();
       for (size_t g = first_candidate; g < components.size() && components[g].lo - max_reach_ <= t; ++g) {
         const Component& c = components[g];
+        const auto [lo, hi] = supports[g];
+        if (k < lo || k >= hi) continue;
         const double z = (t - c.centre) / c.sigma;
-        if (std::abs(z) > kSupportSigmas) continue;
-        const double phi = gain(c, k) * std::exp(-0.5 * z * z);
+        const double phi = bumps[g][k - lo];
         active.push_back({g, {chain[g][0] * phi, chain[g][1] * c.amplitude * phi * z / c.sigma,
                               chain[g][2] * c.amplitude * phi * z * z / c.sigma}});
       }
@@ -256,6 +269,20 @@ class WindowFit {
       const double da = chain[g][0];
       normal.at(3 * g, 3 * g) += kAmplitudeRidge * da * da;
       rhs[3 * g] -= kAmplitudeRidge * components[g].amplitude * da;
+    }
+  }
+
+  // gain * exp(-z^2 / 2) at samples [lo, hi), z = (t - centre) / sigma, by the recurrence of a sampled
+  // Gaussian (two exponentials per component instead of one per sample: the fit's cost was a fifth exp).
+  void sample_gaussian(const Component& c, size_t lo, size_t hi, std::vector<double>& out) const {
+    out.resize(hi - lo);
+    if (lo == hi) return;
+    const double z = (x_.time(lo) - c.centre) / c.sigma, step = 1 / (x_.sample_rate * c.sigma);
+    double value = std::exp(-0.5 * z * z), ratio = std::exp(-z * step - 0.5 * step * step);
+    const double ratio_step = std::exp(-step * step);
+    for (size_t k = lo; k < hi; ++k) {
+      out[k - lo] = gain(c, k) * value;
+      value *= ratio, ratio *= ratio_step;
     }
   }
 
