@@ -5,10 +5,13 @@
 # model on the aligned training split (the default model's recipe): about 1.5 minutes of CPU on one core.
 #
 #   bench/run_synthesis_accuracy.sh [--grid DIR] [--development] [--no-word-timings] [--timeline-cache DIR]
+#                                   [--grid-eval DIR]
 #
 # --development evaluates on a part of the training split instead (for choosing parameters) and skips the
 # speed run. --no-word-timings drops the comparison rows on GRID's own word timings. --timeline-cache DIR
-# keeps the aligned timelines for repeated runs (delete it when the aligner changes).
+# keeps the aligned timelines for repeated runs (delete it when the aligner changes). --grid-eval DIR
+# (../shared/data/grid-eval) adds the final measurement on the evaluation set, whose lips vocalip captures from
+# its videos; it is refused with --development (that set never chooses parameters).
 # BUILD_DIR (default build-bench) is the CMake build folder used. Speed is CPU time of one thread.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)

@@ -347,6 +347,7 @@ void set_option(SynthesisOptions& o, const std::string& assignment) {
       {"min_overlap", &o.motion.min_overlap},
       {"relax_seconds", &o.motion.relax_seconds},
       {"closed_height", &o.motion.closed_height},
+      {"max_speed", &o.motion.max_speed},
       {"loss_scale", &o.blend.loss_scale},
       {"min_sigma", &o.blend.min_sigma},
       {"max_sigma", &o.blend.max_sigma},

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <thread>
 
 #include "core/error.h"
+#include "model/default_model.h"
 #include "model/grid_corpus.h"
 #include "model/train.h"
 #include "phones/phone_set.h"
@@ -453,6 +455,49 @@ TEST(Synthesis, BadInputIsAClearError) {
     SynthesisOptions options;
     options.fps = fps;
     expect_finite_and_bounded(synthesize(pause_timeline(), model, options));
+  }
+}
+
+// ---- the default model on random timelines: the properties hold for whatever a user's labels say ----
+
+// Phones of the language's set at random, words of 1-6 phones (one a vowel) between pauses of 30 ms to 1.5 s; phones
+// last 30 ms (the aligner's shortest: three 10 ms states) to 400 ms, a few of them held up to 1.5 s.
+Timeline random_timeline(std::mt19937& rng, Language language) {
+  const std::vector<PhoneInfo>& phones = phone_set(language).phones();
+  std::uniform_int_distribution<size_t> pick(0, phones.size() - 1), word_length(1, 6);
+  std::uniform_real_distribution<double> length(0.03, 0.4), pause(0.03, 1.5), chance(0, 1);
+  Timeline t;
+  t.language = language;
+  double time = 0;
+  auto add = [&](double seconds, const std::string& phone) {
+    t.segments.push_back({time, time + seconds, phone, phone == kPause ? "" : "w"});
+    time += seconds;
+  };
+  add(pause(rng), kPause);
+  for (int word = 0; word < 6; ++word) {
+    const size_t count = word_length(rng), vowel = std::uniform_int_distribution<size_t>(0, count - 1)(rng);
+    for (size_t k = 0; k < count; ++k) {  // a vowel somewhere in every word
+      std::string phone;
+      while (phone.empty() || phone == kPause || (k == vowel && phone_set(language).at(phone).kind != PhoneKind::Vowel)) phone = phones[pick(rng)].name;
+      add(chance(rng) < 0.05 ? 1.5 * chance(rng) + 0.03 : length(rng), phone);
+    }
+    add(pause(rng), kPause);
+  }
+  return t;
+}
+
+// Found a unit warped onto a 53 ms vowel that moved the width 0.34 in 10 ms (LipMotionOptions::max_speed).
+TEST(Synthesis, RandomTimelinesKeepEveryPropertyWithTheDefaultModel) {
+  std::mt19937 rng(2013);
+  for (int n = 0; n < 200; ++n) {
+    const Language language = n % 3 == 2 ? Language::Japanese : Language::English;
+    const Timeline t = random_timeline(rng, language);
+    SCOPED_TRACE("timeline " + std::to_string(n));
+    const SynthesisResult r = synthesize(t, default_model());
+    expect_finite_and_bounded(r);
+    expect_continuous(r);
+    expect_closures(t, r);
+    ASSERT_FALSE(HasFailure());
   }
 }
 

@@ -231,6 +231,23 @@ void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& co
   }
 }
 
+// Keeps the lips below max_speed (model units per second) in width and height: a unit warped onto a much
+// shorter span plays its motion faster than lips move. The mean of the trajectory limited forwards in time
+// and limited backwards: each keeps every step within the bound, so their mean does too, and neither
+// direction of time is favoured (a one-way limiter would delay the motion).
+void limit_speed(std::vector<LipSample>& values, double max_speed) {
+  if (!(max_speed > 0) || values.size() < 2) return;
+  const double step = max_speed / kLipMotionRate;
+  auto follow = [step](double from, double to) { return std::clamp(to, from - step, from + step); };
+  std::vector<LipSample> forward = values, backward = values;
+  for (size_t k = 1; k < values.size(); ++k)
+    forward[k] = {follow(forward[k - 1].width, forward[k].width), follow(forward[k - 1].height, forward[k].height)};
+  for (size_t k = values.size() - 1; k-- > 0;)
+    backward[k] = {follow(backward[k + 1].width, backward[k].width), follow(backward[k + 1].height, backward[k].height)};
+  for (size_t k = 0; k < values.size(); ++k)
+    values[k] = {(forward[k].width + backward[k].width) / 2, (forward[k].height + backward[k].height) / 2};
+}
+
 // Pulls the height to 0 over the middle half of every bilabial segment whose estimate does not close.
 std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height) {
   std::vector<size_t> enforced;
@@ -331,6 +348,7 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     if (covered[g]) sum[g] = {sum[g].width / weight[g], sum[g].height / weight[g]};
   }
   relax_in_pauses(sum, covered, first, options.relax_seconds, options.rest_at_start, options.rest_at_end);
+  limit_speed(sum, options.max_speed);
   motion.trajectory = {grid_time(first), kLipMotionRate, std::move(sum)};
   if (options.enforce_bilabial_closure)
     motion.enforced_closures = enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height);
