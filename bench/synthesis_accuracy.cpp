@@ -25,7 +25,8 @@
 // height and of width, for the estimated trajectory (eq. 1) and for the one the weights show (sum K_n w_n,
 // eq. 2); closure rate: the share of p/b/m segments whose height, within one video frame of the segment,
 // reaches the closed level (the 90th percentile of the measured heights in relaxed pauses of the training
-// split: as closed as the mouth is in silence).
+// split: as closed as the mouth is in silence); closure on a rig: the share whose height the weights show
+// reaches kRigClosedHeight (all vowel weights near 0, the rig's closed mouth).
 //
 // --grid-eval DIR (../shared/data/grid-eval) adds the final measurement on the evaluation set, which is
 // reserved for that: never for training or for choosing parameters (refused with --development and --set).
@@ -65,6 +66,10 @@ constexpr double kEvaluationFps = 100;      // the weights are continuous; 100 f
 constexpr double kClosureToleranceSeconds = 0.04;  // one GRID video frame (the lips are measured at 25 fps)
 constexpr double kRelaxedPauseMargin = 0.1;  // as training: pause frames this far from speech are relaxed
 constexpr double kClosedQuantile = 0.9;
+// A rig's mouth is closed only where its vowel weights are near 0 (its neutral shape is the closed mouth):
+// measured lips never read that closed (dlib's inner-lip points stay apart), so the closed level above is
+// what measured closure is judged by, and this what the weights are judged by on a rig.
+constexpr double kRigClosedHeight = 0.05;
 
 struct Measured {
   std::vector<double> times;
@@ -115,7 +120,7 @@ class Pearson {
 
 struct Scores {
   Pearson height[2], width[2];  // [trajectory, shown]
-  size_t bilabials = 0, closed[2] = {0, 0};
+  size_t bilabials = 0, closed[2] = {0, 0}, rig_closed = 0;
 };
 
 bool is_bilabial(const Timeline& t, size_t i) { return lip_group(t, i) == "bilabial"; }
@@ -139,6 +144,7 @@ void score(const Utterance& u, const Estimate& e, double closed_level, Scores& s
         if (time >= t.segments[i].start - kClosureToleranceSeconds && time <= t.segments[i].end + kClosureToleranceSeconds)
           lowest = std::min(lowest, (m == 0 ? e.trajectory : e.shown)(time).height);
       s.closed[m] += lowest <= closed_level;
+      if (m == 1) s.rig_closed += lowest <= kRigClosedHeight;
     }
   }
 }
@@ -501,21 +507,21 @@ int main(int argc, char** argv) {
                 development ? "development split of the training data" : "validation split", training.size(), flagged(training),
                 model.units.size(), model_note.c_str(), closed_level);
     std::printf("traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve\n\n");
-    std::printf("| set | method | r height traj | r height shown | r width traj | r width shown | RMSE height traj | RMSE height shown | RMSE width traj | RMSE width shown | closure traj | closure shown |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| set | method | r height traj | r height shown | r width traj | r width shown | RMSE height traj | RMSE height shown | RMSE width traj | RMSE width shown | closure traj | closure shown | closure on a rig |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string& set_name : set_order) {
       const std::vector<Utterance>& set = sets.at(set_name);
       for (const Method& method : methods) {
         Scores s;
         for (const Utterance& u : set) score(u, method.run(u.data.timeline), closed_level, s);
         const double rate[2] = {static_cast<double>(s.closed[0]) / s.bilabials, static_cast<double>(s.closed[1]) / s.bilabials};
-        std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s %% | %s %% |\n", set_name.c_str(), method.name.c_str(),
+        std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s %% | %s %% | %s %% |\n", set_name.c_str(), method.name.c_str(),
                     fixed(s.height[0].r(), 3).c_str(), fixed(s.height[1].r(), 3).c_str(), fixed(s.width[0].r(), 3).c_str(),
                     fixed(s.width[1].r(), 3).c_str(), fixed(s.height[0].rmse(), 3).c_str(), fixed(s.height[1].rmse(), 3).c_str(),
                     fixed(s.width[0].rmse(), 3).c_str(), fixed(s.width[1].rmse(), 3).c_str(), fixed(100 * rate[0], 1).c_str(),
-                    fixed(100 * rate[1], 1).c_str());
+                    fixed(100 * rate[1], 1).c_str(), fixed(100.0 * static_cast<double>(s.rig_closed) / static_cast<double>(s.bilabials), 1).c_str());
       }
-      std::printf("| %s | measured lips (reference) | | | | | | | | | %s %% | |\n", set_name.c_str(),
+      std::printf("| %s | measured lips (reference) | | | | | | | | | %s %% | | |\n", set_name.c_str(),
                   fixed(100 * measured_closure_rate(set, closed_level), 1).c_str());
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
