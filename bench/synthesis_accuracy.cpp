@@ -359,7 +359,6 @@ void set_option(SynthesisOptions& o, const std::string& assignment) {
       {"max_sigma", &o.blend.max_sigma},
       {"gaussian_spacing", &o.blend.gaussian_spacing},
       {"width_weight", &o.blend.width_weight},
-      {"consonant_reach", &o.blend.consonant_reach},
   };
   if (auto it = options.find(name); it != options.end()) *it->second = value;
   else if (name == "enforce_bilabial_closure") o.motion.enforce_bilabial_closure = value != 0;

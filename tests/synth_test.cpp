@@ -258,31 +258,30 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
 }
 
 TEST(BlendWeights, ConsonantsBetweenVowelsKeepTheMouthOpen) {
-  // The lips hold "a" through a long s between two a's, as they do in speech. The vowels' Gaussians alone
-  // can reach into the s only by leaving their vowels short; the consonants' own Gaussian, of the vowel
-  // they lead into, holds the opening.
+  // The lips hold "a" through a long "s t r" between two a's, as they do in speech. The vowels' own
+  // Gaussians stay in their vowels and cannot hold it through the consonants; the consonants' Gaussian,
+  // of the vowel they lead into, does.
   const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"i", {0.6, 0.3}, {"i"}}};
-  const std::vector<BlendSegment> segments = {{0, 0.3, "sil"}, {0.3, 0.42, "a"}, {0.42, 0.72, "coronal"}, {0.72, 0.84, "a"}, {0.84, 1.2, "sil"}};
+  const std::vector<BlendSegment> segments = {{0, 0.3, "sil"},        {0.3, 0.4, "a"},          {0.4, 0.6, "coronal"},
+                                              {0.6, 0.7, "coronal"},  {0.7, 0.85, "rounded"},   {0.85, 0.95, "a"},
+                                              {0.95, 1.4, "sil"}};
   LipTrajectory x{0, kLipMotionRate, {}};
-  for (int k = 0; k <= 120; ++k) {
+  for (int k = 0; k <= 140; ++k) {
     const double t = k / kLipMotionRate;
-    const double open = t < 0.3 || t > 0.84 ? 0.0 : 1.0;  // the edges fall within the rest ramps
+    const double open = t < 0.3 || t > 0.95 ? 0.0 : 1.0;
     x.samples.push_back({0.2 * open, 0.8 * open});
   }
   BlendOptions without;
   without.coarticulate_consonants = false;
-  const LipTrajectory shown = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.2).weights, targets);
-  const LipTrajectory without_them = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.2, without).weights, targets);
-  double lowest = 1, error = 0, error_without = 0;
-  for (int k = 30; k <= 84; ++k) {
-    const double t = k / 100.0;
-    if (t >= 0.42 && t <= 0.72) lowest = std::min(lowest, shown.at(t).height);
-    error += std::pow(shown.at(t).height - 0.8, 2), error_without += std::pow(without_them.at(t).height - 0.8, 2);
-  }
-  EXPECT_GT(lowest, 0.7);  // of 0.8 through the s
-  EXPECT_LT(error, 0.7 * error_without);  // over the whole word (0.093 vs 0.131 RMS when written)
-  // It is the coming vowel's target: "i" stays out.
-  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.2);
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.4);
+  const LipTrajectory shown = reproduce_lips(fit.weights, targets);
+  const LipTrajectory without_them = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.4, without).weights, targets);
+  EXPECT_GT(shown.at(0.62).height, 0.72);  // of 0.8, in the middle of the consonants
+  EXPECT_LT(without_them.at(0.62).height, 0.65);  // 0.60 when written
+  // One Gaussian for the run of consonants, of the coming vowel's target: "i" stays out.
+  size_t in_consonants = 0;
+  for (const GaussianComponent& g : fit.components) in_consonants += g.centre > 0.4 && g.centre < 0.85;
+  EXPECT_EQ(in_consonants, 1u);
   for (double w : fit.weights.weights[1]) EXPECT_EQ(w, 0.0);
 }
 

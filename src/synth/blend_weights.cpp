@@ -12,7 +12,8 @@
 namespace vocalip {
 namespace {
 
-// A Gaussian is cut where it has fallen to exp(-8) ~ 3e-4 of its amplitude: that keeps the Jacobian banded.
+// A Gaussian is cut where it has fallen to exp(-6.1) ~ 2e-3 of its amplitude (a step a rig cannot show):
+// that keeps the Jacobian banded (at 4 sigma the fit took 1.15 times as long, no more accurate).
 constexpr double kSupportSigmas = 3.5;
 // Keeps an amplitude determined where its Gaussian hardly changes the lips (tiny K_n, or a neighbour that
 // explains the same stretch): such amplitudes shrink to 0 instead of drifting.
@@ -420,14 +421,6 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
 
   std::vector<std::vector<Component>> windows(splits.size() + 1);
   std::vector<std::vector<std::array<double, 3>>> starts(splits.size() + 1);  // amplitude, centre, sigma
-  // A neighbouring segment a vowel's Gaussians may reach into: a consonant, not a pause nor a vowel (a vowel
-  // segment's group is the name of its target).
-  auto reach_into = [&](size_t i) {
-    if (i >= segments.size() || segments[i].group == kPause) return 0.0;
-    for (const BlendTarget& t : targets)
-      if (t.name == segments[i].group) return 0.0;
-    return options.consonant_reach * (segments[i].end - segments[i].start);
-  };
   auto add = [&](size_t window, size_t n, double lo, double hi, double centre, double sigma) {
     const BlendTarget& target = targets[n];
     Component c;
@@ -459,8 +452,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
       const double share = length / count;
       for (int m = 0; m < count; ++m) {
         const double lo = s.start + m * share, hi = lo + share;
-        add(window, n, m == 0 && i > 0 ? lo - reach_into(i - 1) : lo, m == count - 1 ? hi + reach_into(i + 1) : hi,
-            (lo + hi) / 2, share / 2);
+        add(window, n, lo, hi, (lo + hi) / 2, share / 2);
       }
     }
   }

@@ -2,13 +2,15 @@
 // Blend weights by Gaussian fitting (the poster's eq. 2): the estimated lip trajectory x(t) is explained as
 //   x(t) ~ sum_n K_n w_n(t),   w_n(t) = sum_m A_nm exp(-(t - p_nm)^2 / 2 sigma_nm^2),
 // with the Gaussians of target n only in segments whose group target n may occupy (a vowel target: segments
-// of that vowel), each centre p_nm bounded to its own share of its segment, 0 <= A <= 1 and sigma within
-// [min_sigma, max_sigma]. At bilabials the vowel weights are multiplied by a known closure gain, inside the
+// of that vowel), and one more in every run of consonants between vowels, of the vowel it leads into
+// (BlendOptions::coarticulate_consonants); each centre p_nm bounded to its own share of its segment (or run),
+// 0 <= A <= 1 and sigma within [min_sigma, max_sigma]. At bilabials the vowel weights are multiplied by a known closure gain, inside the
 // fit, so that the rig's mouth closes there; likewise over a leading and a trailing pause, so that the mouth
 // is at rest where the timeline starts and ends. The loss is soft-L1 (a smooth absolute error, as the poster's
 // |.|), minimised by Levenberg-Marquardt with iteratively reweighted normal equations; these are banded (a
-// Gaussian reaches only a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses longer than two
-// Gaussians reach (8 max_sigma), where nothing moves, so its cost is linear in the length of the speech.
+// Gaussian reaches only a few segments) and solved by banded Cholesky. The fit runs in windows split at pauses
+// longer than two Gaussians reach (7 max_sigma), where nothing moves, so its cost is linear in the length of
+// the speech.
 #include <string>
 #include <vector>
 
@@ -39,27 +41,23 @@ struct BlendOptions {
   double loss_scale = 0.05;  // soft-L1 knee, model units: errors beyond it count linearly
   // Of width errors in the loss, relative to height errors. The vowel targets span only a few directions of
   // (width, height), so much of the trajectory's width cannot be shown; weighting it fully bends the heights
-  // towards width errors the rig cannot fix anyway (development: height r of the shown lips 0.776 at 1 and
-  // 0.5, 0.785 at 0.25, 0.776 at 0.1; width r 0.389 at 1, 0.368 at 0.25).
-  double width_weight = 0.25;
+  // towards width errors the rig cannot fix anyway (development, with the consonants' Gaussians: shown
+  // height r 0.805 at 0.1, 0.804 at 0.25, 0.807 at 0.5, 0.805 at 1; width r 0.352, 0.375, 0.392, 0.393).
+  double width_weight = 0.5;
   // A Gaussian narrower than min_sigma opens or closes the mouth faster than lips move; one wider than
   // max_sigma blurs neighbouring syllables together and opens the mouth in the short pauses around them
-  // (development, with consonant_reach 1: shown height r 0.789 at 0.12, 0.791 at 0.14, 0.794 at 0.16, 0.793
-  // at 0.2 and 0.25, where width r falls: 0.382, 0.369, 0.373, 0.366, 0.362).
+  // (development: shown height r 0.803 at 0.12, 0.807 at 0.16, 0.806 at 0.2; width r 0.391, 0.392, 0.394).
   double min_sigma = 0.03;
   double max_sigma = 0.16;
   double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
-  // How far into a neighbouring consonant the first and last Gaussians of a vowel may move their centres, as
-  // a share of that consonant's length (0: confined to the vowel, as the poster's; pauses are never entered):
-  // lips anticipate and carry over vowels through consonants (development: shown height r 0.784 at 0, 0.790
-  // at 0.5, 0.789 at 1; width r 0.368, 0.365, 0.382).
-  double consonant_reach = 1;
-  // Every run of consonants between vowels also gets one Gaussian of its own, of the vowel it leads into (of
-  // the vowel it follows where a pause or the end comes next): the lips shape the coming vowel through the
-  // consonants before it (anticipatory coarticulation), and without these the weights sag between vowels
-  // where the lips stay open (development: shown height r 0.790 -> 0.805, width r 0.374 -> 0.375; one per
-  // consonant instead of per run: 0.806 / 0.370 at 1.3 times the cost; of the vowel the consonants follow:
-  // 0.807 / 0.371; of both vowels: 0.775 / 0.366).
+  // A vowel's Gaussians stay in its segment (as the poster's). Every run of consonants between vowels gets
+  // one Gaussian of its own, of the vowel it leads into (of the vowel it follows where a pause or the end
+  // comes next): the lips shape the coming vowel through the consonants before it (anticipatory
+  // coarticulation), and without these the weights sag between vowels where the lips stay open
+  // (development: shown height r 0.790 -> 0.807, width r 0.374 -> 0.392; one per consonant instead of per
+  // run: about the same at 1.3 times the cost; of the vowel the consonants follow: the same height, width
+  // 0.371; of both vowels: 0.775 / 0.366; letting the vowels' first and last Gaussians move into the
+  // consonants instead, as an earlier version did: 0.790 / 0.374, and on top of these: no better).
   bool coarticulate_consonants = true;
   // The weights of targets not made for bilabials fall to 0 over the middle of every p/b/m segment
   // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
