@@ -459,12 +459,13 @@ TEST(Synthesis, BadInputIsAClearError) {
 
 // ---- the default model on random timelines: the properties hold for whatever a user's labels say ----
 
-// Phones of the language's set at random, words of 1-6 phones (one a vowel) between pauses of 30 ms to 1.5 s; phones
-// last 30 ms (the aligner's shortest: three 10 ms states) to 400 ms, a few of them held up to 1.5 s.
+// Phones of the language's set at random, words of 1-6 phones (one a vowel) between pauses of 10 ms to 1.5 s; phones
+// last 10 ms (shorter than the aligner's shortest, 30 ms, as other labellers' can be) to 400 ms, a few of them
+// held up to 1.5 s.
 Timeline random_timeline(std::mt19937& rng, Language language) {
   const std::vector<PhoneInfo>& phones = phone_set(language).phones();
   std::uniform_int_distribution<size_t> pick(0, phones.size() - 1), word_length(1, 6);
-  std::uniform_real_distribution<double> length(0.03, 0.4), pause(0.03, 1.5), chance(0, 1);
+  std::uniform_real_distribution<double> length(0.01, 0.4), pause(0.01, 1.5), chance(0, 1);
   Timeline t;
   t.language = language;
   double time = 0;
@@ -485,10 +486,22 @@ Timeline random_timeline(std::mt19937& rng, Language language) {
   return t;
 }
 
-// Found a unit warped onto a 53 ms vowel that moved the width 0.34 in 10 ms (LipMotionOptions::max_speed).
+TEST(Synthesis, AVeryShortBilabialStillClosesOnAFrame) {
+  // A 10 ms P between two vowels: its closure lasts kMinClosedSeconds, so a 24 or 30 fps frame shows it.
+  const Timeline t = timeline_of({{0, 0.4, "sil"}, {0.4, 0.6, "AA"}, {0.6, 0.61, "P"}, {0.61, 0.8, "AA"}, {0.8, 1.3, "sil"}});
+  for (double fps : {24.0, 30.0, 60.0}) {
+    SynthesisOptions options;
+    options.fps = fps;
+    SCOPED_TRACE(fps);
+    expect_closures(t, synthesize(t, default_model(), options));
+  }
+}
+
+// Found a unit warped onto a 53 ms vowel that moved the width 0.34 in 10 ms (LipMotionOptions::max_speed), and
+// a 10 ms P whose 5 ms closure fell between 30 fps frames (kMinClosedSeconds).
 TEST(Synthesis, RandomTimelinesKeepEveryPropertyWithTheDefaultModel) {
   std::mt19937 rng(2013);
-  for (int n = 0; n < 200; ++n) {
+  for (int n = 0; n < 300; ++n) {
     const Language language = n % 3 == 2 ? Language::Japanese : Language::English;
     const Timeline t = random_timeline(rng, language);
     SCOPED_TRACE("timeline " + std::to_string(n));

@@ -17,10 +17,15 @@ double raised_cosine(double u) {
   return 0.5 - 0.5 * std::cos(std::numbers::pi * u);
 }
 
+namespace {
+double closed_half_width(const PhoneSegment& bilabial) { return std::max((bilabial.end - bilabial.start) / 4, kMinClosedSeconds / 2); }
+}  // namespace
+
 double closure_factor(double t, const PhoneSegment& bilabial) {
-  const double half_hold = (bilabial.end - bilabial.start) / 4;
-  return raised_cosine((std::abs(t - (bilabial.start + bilabial.end) / 2) - half_hold) / kClosureRampSeconds);
+  return raised_cosine((std::abs(t - (bilabial.start + bilabial.end) / 2) - closed_half_width(bilabial)) / kClosureRampSeconds);
 }
+
+double closure_reach(const PhoneSegment& bilabial) { return closed_half_width(bilabial) + kClosureRampSeconds; }
 
 namespace {
 
@@ -261,7 +266,7 @@ std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTraje
     double lowest = height_at(std::lround(centre * kLipMotionRate));
     for (long k = grid_ceil(segment.start); k <= grid_floor(segment.end); ++k) lowest = std::min(lowest, height_at(k));
     if (lowest <= closed_height) continue;
-    const double reach = (segment.end - segment.start) / 4 + kClosureRampSeconds;
+    const double reach = closure_reach(segment);
     for (long k = std::max(first, grid_floor(centre - reach)); k <= std::min(last, grid_ceil(centre + reach)); ++k)
       height_at(k) *= closure_factor(grid_time(k), segment);
     enforced.push_back(s);

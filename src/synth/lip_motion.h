@@ -90,9 +90,13 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
 double raised_cosine(double u);
 
 // How much of the opening is left at time t near a bilabial segment whose closure is enforced: 0 over the
-// segment's middle half, back to 1 within kClosureRampSeconds outside it (lips close or open in about that
-// time; faster would be a visible snap).
+// segment's middle half (at least kMinClosedSeconds, so that a frame shows it at 25 fps and up however short
+// the p/b/m: a 10 ms P closed for 5 ms fell between 30 fps frames), back to 1 within kClosureRampSeconds
+// outside it (lips close or open in about that time; faster would be a visible snap).
 inline constexpr double kClosureRampSeconds = 0.08;
+inline constexpr double kMinClosedSeconds = 0.04;
 double closure_factor(double t, const PhoneSegment& bilabial);
+// How far from the segment's centre closure_factor is below 1.
+double closure_reach(const PhoneSegment& bilabial);
 
 }  // namespace vocalip
