@@ -285,6 +285,20 @@ TEST(BlendWeights, ConsonantsBetweenVowelsKeepTheMouthOpen) {
   for (double w : fit.weights.weights[1]) EXPECT_EQ(w, 0.0);
 }
 
+TEST(BlendWeights, ATargetWithoutAShapeGetsNoGaussians) {
+  // A model that never saw a vowel has a zero shape for it: neither its vowels nor the consonants before
+  // them get a Gaussian of it (there is nothing to show, and its fit would divide by zero).
+  const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"o", {0, 0}, {"o"}}};
+  const std::vector<BlendSegment> segments = {{0, 0.3, "sil"}, {0.3, 0.4, "coronal"}, {0.4, 0.55, "o"}, {0.55, 0.65, "coronal"},
+                                              {0.65, 0.8, "a"}, {0.8, 1.2, "sil"}};
+  LipTrajectory x{0, kLipMotionRate, std::vector<LipSample>(121, LipSample{0.1, 0.5})};
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.2);
+  for (const auto& track : fit.weights.weights)
+    for (double w : track) ASSERT_TRUE(std::isfinite(w));
+  for (const GaussianComponent& g : fit.components) EXPECT_EQ(g.target, 0u);
+  for (double w : fit.weights.weights[1]) EXPECT_EQ(w, 0.0);
+}
+
 TEST(BlendWeights, BilabialClosureLeavesTargetsMadeForBilabialsOpen) {
   // A rig shape for p/b/m (lips pressed, corners in) keeps its weight where the vowels' weights must close.
   const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"press", {-0.5, 0.1}, {"bilabial"}}};

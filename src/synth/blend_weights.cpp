@@ -438,7 +438,8 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
     if (options.coarticulate_consonants && between_vowels(s, targets)) {
       size_t last = i;
       while (last + 1 < segments.size() && between_vowels(segments[last + 1], targets)) ++last;
-      if (const long n = coarticulated_target(segments, targets, i, last); n >= 0) {
+      const long n = coarticulated_target(segments, targets, i, last);
+      if (n >= 0 && dot(targets[static_cast<size_t>(n)].shape, targets[static_cast<size_t>(n)].shape) > 0) {  // a shape to show
         const double end = segments[last].end;
         add(window, static_cast<size_t>(n), s.start, end, (s.start + end) / 2, std::max(options.min_sigma, (end - s.start) / 2));
       }
