@@ -523,6 +523,17 @@ TEST(Synthesis, RandomTimelinesKeepEveryPropertyWithTheDefaultModel) {
     expect_finite_and_bounded(r);
     expect_continuous(r);
     expect_closures(t, r);
+    // It starts and ends on a pause, so the mouth is at rest on the first and last sample, and on the first
+    // and last frame where that frame falls in the pause (a trailing pause can be shorter than a frame).
+    const bool last_frame_in_pause = static_cast<double>(r.weights.frames() - 1) / r.weights.fps >= t.segments.back().start;
+    for (const auto& track : r.weights.weights) {
+      EXPECT_EQ(track.front(), 0.0);
+      if (last_frame_in_pause) EXPECT_EQ(track.back(), 0.0);
+    }
+    EXPECT_NEAR(r.motion.trajectory.samples.front().height, 0, 1e-9);
+    EXPECT_NEAR(r.motion.trajectory.samples.back().height, 0, 1e-9);
+    EXPECT_NEAR(r.motion.trajectory.samples.front().width, 0, 1e-9);
+    EXPECT_NEAR(r.motion.trajectory.samples.back().width, 0, 1e-9);
     ASSERT_FALSE(HasFailure());
   }
 }

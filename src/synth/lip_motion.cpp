@@ -239,18 +239,29 @@ void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& co
 // Keeps the lips below max_speed (model units per second) in width and height: a unit warped onto a much
 // shorter span plays its motion faster than lips move. The mean of the trajectory limited forwards in time
 // and limited backwards: each keeps every step within the bound, so their mean does too, and neither
-// direction of time is favoured (a one-way limiter would delay the motion).
-void limit_speed(std::vector<LipSample>& values, double max_speed) {
-  if (!(max_speed > 0) || values.size() < 2) return;
+// direction of time is favoured (a one-way limiter would delay the motion). A pinned end is at rest
+// (neutral) where the timeline starts or ends on a pause, even where a unit's pause context covers all of a
+// short pause: the result is clamped into what is reachable from rest at that speed, and clamping between
+// bounds that move no faster keeps every step within the bound.
+void limit_speed(std::vector<LipSample>& values, double max_speed, bool pin_start, bool pin_end) {
+  const size_t n = values.size();
+  if (!(max_speed > 0) || n < 2) return;
   const double step = max_speed / kLipMotionRate;
   auto follow = [step](double from, double to) { return std::clamp(to, from - step, from + step); };
   std::vector<LipSample> forward = values, backward = values;
-  for (size_t k = 1; k < values.size(); ++k)
+  for (size_t k = 1; k < n; ++k)
     forward[k] = {follow(forward[k - 1].width, forward[k].width), follow(forward[k - 1].height, forward[k].height)};
-  for (size_t k = values.size() - 1; k-- > 0;)
+  for (size_t k = n - 1; k-- > 0;)
     backward[k] = {follow(backward[k + 1].width, backward[k].width), follow(backward[k + 1].height, backward[k].height)};
-  for (size_t k = 0; k < values.size(); ++k)
-    values[k] = {(forward[k].width + backward[k].width) / 2, (forward[k].height + backward[k].height) / 2};
+  auto reachable = [&](double value, size_t k) {
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    const double from_start = static_cast<double>(k) * step, to_end = static_cast<double>(n - 1 - k) * step;
+    if (pin_start) lo = std::max(lo, -from_start), hi = std::min(hi, from_start);
+    if (pin_end) lo = std::max(lo, -to_end), hi = std::min(hi, to_end);
+    return std::clamp(value, lo, hi);  // lo <= 0 <= hi: rest is reachable from both ends
+  };
+  for (size_t k = 0; k < n; ++k)
+    values[k] = {reachable((forward[k].width + backward[k].width) / 2, k), reachable((forward[k].height + backward[k].height) / 2, k)};
 }
 
 // Pulls the height to 0 over the middle half of every bilabial segment whose estimate does not close.
@@ -353,7 +364,9 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     if (covered[g]) sum[g] = {sum[g].width / weight[g], sum[g].height / weight[g]};
   }
   relax_in_pauses(sum, covered, first, options.relax_seconds, options.rest_at_start, options.rest_at_end);
-  limit_speed(sum, options.max_speed);
+  // At rest where the timeline starts / ends on a pause (relax_in_pauses does that unless a unit covers it).
+  const bool pause_first = timeline.segments.front().phone == kPause, pause_last = timeline.segments.back().phone == kPause;
+  limit_speed(sum, options.max_speed, options.rest_at_start && pause_first, options.rest_at_end && pause_last);
   motion.trajectory = {grid_time(first), kLipMotionRate, std::move(sum)};
   if (options.enforce_bilabial_closure)
     motion.enforced_closures = enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height);

@@ -57,7 +57,8 @@ struct LipMotionOptions {
   bool rest_at_end = true;
   // Model units per second, in width and in height. A unit warped onto a span much shorter than its own
   // plays its motion faster than lips move (a 150 ms vowel's closing squeezed into 50 ms); beyond this speed the
-  // trajectory is slowed (lip_motion.cpp, limit_speed). GRID's lips open and close at up to about 10.
+  // trajectory is slowed (lip_motion.cpp, limit_speed), and where the timeline starts or ends on a pause it
+  // leaves or reaches rest no faster either. GRID's lips open and close at up to about 10. 0: no limit.
   double max_speed = 15;
   // Bilabials must close the mouth. The units carry the closure where the data does; where the estimate
   // stays above closed_height through a p/b/m segment, its height is pulled to 0 over the segment's middle.
