@@ -12,6 +12,7 @@
 
 #include <sys/wait.h>
 
+#include "align/streaming_recogniser.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "model/default_model.h"
@@ -232,6 +233,23 @@ TEST(Stream, WithoutTextLongStreamsKeepTheirTimesAcrossRecognitionRestarts) {
   const double end = double(joined.pcm.size()) / kAlignSampleRate;
   EXPECT_GT(shared_speech(sync.timeline(), offline, 0, 10), 0.8);
   EXPECT_GT(shared_speech(sync.timeline(), offline, 10, end), 0.8);
+}
+
+TEST(Stream, ADamagedPhoneRecogniserModelIsAnErrorAndLeaksNothing) {
+  // The acoustic model with its model definition cut short: PocketSphinx refuses it, and what was allocated
+  // before (its configuration) is released although the constructor throws (LeakSanitizer checks that in
+  // CI; it leaked 13 kB). (A damaged means file would leak inside PocketSphinx's own ps_init.)
+  const std::filesystem::path model = acoustic_model_directory({});
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "en-us");
+  for (const auto& entry : std::filesystem::directory_iterator(model))
+    if (entry.path().filename() != "mdef") std::filesystem::create_symlink(entry.path(), dir / "en-us" / entry.path().filename().string());
+  std::filesystem::create_symlink(model.parent_path() / "en-us-phone.lm.bin", dir / "en-us-phone.lm.bin");
+  testing::write_file(dir / "en-us" / "mdef", testing::read_file(model / "mdef").substr(0, 100));
+  AlignerOptions options;
+  options.model_dir = dir / "en-us";
+  const std::string error = testing::error_of([&] { StreamingRecogniser recogniser(options); });
+  EXPECT_NE(error.find("cannot load the phone recogniser"), std::string::npos) << error;
 }
 
 TEST(Stream, RefusesBadOptionsAndMisuse) {

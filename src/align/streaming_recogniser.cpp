@@ -55,14 +55,25 @@ struct StreamingRecogniser::Impl {
     config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", dir.c_str(), "-allphone", lm.c_str(), "-allphone_ci", "yes",
                          "-backtrace", "no", "-beam", "1e-20", "-pbeam", "1e-20", "-lw", "2.0", "-remove_silence", "no", nullptr);
     decoder = config ? ps_init(config) : nullptr;
-    if (!decoder) throw Error("cannot load the phone recogniser from " + dir.string() + " (" + align::last_pocketsphinx_error() + ")");
+    // A constructor that throws runs no destructor: whatever PocketSphinx allocated is released first.
+    if (!decoder) {
+      const std::string reason = align::last_pocketsphinx_error();
+      release();
+      throw Error("cannot load the phone recogniser from " + dir.string() + " (" + reason + ")");
+    }
     window_centre_offset = cmd_ln_float_r(config, "-wlen") / 2;
     cmn_t* cmn = ps_get_feat(decoder)->cmn_struct;  // its prior counts as CMN_WIN frames, updated every frame
     for (int i = 0; i < cmn->veclen; ++i) cmn->sum[i] = cmn->cmn_mean[i] * CMN_WIN;
     cmn->nframe = CMN_WIN;
-    if (ps_start_utt(decoder) < 0) throw Error("internal: PocketSphinx could not start recognition");
+    if (ps_start_utt(decoder) < 0) {
+      finished = true;  // no utterance to end
+      release();
+      throw Error("internal: PocketSphinx could not start recognition");
+    }
   }
-  ~Impl() {
+  ~Impl() { release(); }
+
+  void release() {
     // PocketSphinx 5prealpha's allphone search keeps the phone list of its last hypothesis until the next one,
     // and ps_free does not free it: the hypothesis of a fresh utterance (no history) is empty and releases it.
     if (decoder) {
@@ -70,8 +81,10 @@ struct StreamingRecogniser::Impl {
       if (ps_start_utt(decoder) >= 0)
         if (ps_seg_t* none = ps_seg_iter(decoder)) ps_seg_free(none);
       ps_free(decoder);
+      decoder = nullptr;
     }
     if (config) cmd_ln_free_r(config);
+    config = nullptr;
   }
 
   double frame_time(int frame) const {
