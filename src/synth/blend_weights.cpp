@@ -51,6 +51,12 @@ double gaussian(double t, double centre, double sigma) {
   return std::exp(-0.5 * z * z);
 }
 
+// A component's Gaussian (closure gain included) at the samples first, first + 1, ... of its support.
+struct SampledGaussian {
+  size_t first = 0;
+  std::vector<double> values;
+};
+
 // One window of the fit: trajectory samples [begin, end) and the Gaussians placed in its segments.
 class WindowFit {
  public:
@@ -80,7 +86,7 @@ class WindowFit {
     std::vector<double> rhs, step, diagonal(size);
     std::vector<LipSample> model, trial_model;
     std::vector<Component> trial;
-    std::vector<std::vector<double>> bumps, trial_bumps;
+    std::vector<SampledGaussian> bumps, trial_bumps;
     double cost = robust_cost(components, model, bumps);
     normal_equations(components, model, bumps, normal, rhs);
     double largest = 0;
@@ -184,10 +190,10 @@ class WindowFit {
     return {lo, hi};
   }
 
-  // The model of the components at every sample, and each component's Gaussian (closure gain included)
-  // over its support, which normal_equations reuses.
+  // The model of the components at every sample, and each component's sampled Gaussian, which
+  // normal_equations reuses.
   double robust_cost(const std::vector<Component>& components, std::vector<LipSample>& model,
-                     std::vector<std::vector<double>>& bumps) const {
+                     std::vector<SampledGaussian>& bumps) const {
     model.assign(end_ - begin_, {});
     bumps.resize(components.size());
     for (size_t g = 0; g < components.size(); ++g) {
@@ -195,7 +201,7 @@ class WindowFit {
       const auto [lo, hi] = support(c);
       sample_gaussian(c, lo, hi, bumps[g]);
       for (size_t k = lo; k < hi; ++k) {
-        const double w = c.amplitude * bumps[g][k - lo];
+        const double w = c.amplitude * bumps[g].values[k - lo];
         model[k - begin_].width += w * c.shape.width;
         model[k - begin_].height += w * c.shape.height;
       }
@@ -213,7 +219,7 @@ class WindowFit {
   // Gauss-Newton normal equations of the reweighted problem, in the free coordinates: H step = rhs, where
   // rhs is minus half the cost's gradient and H (lower band) half its Gauss-Newton Hessian.
   void normal_equations(const std::vector<Component>& components, const std::vector<LipSample>& model,
-                        const std::vector<std::vector<double>>& bumps, SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
+                        const std::vector<SampledGaussian>& bumps, SymmetricBandMatrix& normal, std::vector<double>& rhs) const {
     rhs.assign(3 * components.size(), 0.0);
     normal.set_zero(std::min(rhs.size() - 1, 3 * interaction_band(components) + 2));
     const double d2 = options_.loss_scale * options_.loss_scale;
@@ -229,8 +235,6 @@ class WindowFit {
       double u[3];  // d(A phi) / d(alpha, beta, gamma)
     };
     std::vector<Active> active;
-    std::vector<std::pair<size_t, size_t>> supports;
-    for (const Component& c : components) supports.push_back(support(c));
     size_t first_candidate = 0;
     for (size_t k = begin_; k < end_; ++k) {
       const double t = x_.time(k);
@@ -238,10 +242,10 @@ class WindowFit {
       active.clear();
       for (size_t g = first_candidate; g < components.size() && components[g].lo - max_reach_ <= t; ++g) {
         const Component& c = components[g];
-        const auto [lo, hi] = supports[g];
-        if (k < lo || k >= hi) continue;
+        const SampledGaussian& bump = bumps[g];
+        if (k < bump.first || k >= bump.first + bump.values.size()) continue;
         const double z = (t - c.centre) / c.sigma;
-        const double phi = bumps[g][k - lo];
+        const double phi = bump.values[k - bump.first];
         active.push_back({g, {chain[g][0] * phi, chain[g][1] * c.amplitude * phi * z / c.sigma,
                               chain[g][2] * c.amplitude * phi * z * z / c.sigma}});
       }
@@ -275,14 +279,15 @@ class WindowFit {
 
   // gain * exp(-z^2 / 2) at samples [lo, hi), z = (t - centre) / sigma, by the recurrence of a sampled
   // Gaussian (two exponentials per component instead of one per sample: the fit's cost was a fifth exp).
-  void sample_gaussian(const Component& c, size_t lo, size_t hi, std::vector<double>& out) const {
-    out.resize(hi - lo);
+  void sample_gaussian(const Component& c, size_t lo, size_t hi, SampledGaussian& out) const {
+    out.first = lo;
+    out.values.resize(hi - lo);
     if (lo == hi) return;
     const double z = (x_.time(lo) - c.centre) / c.sigma, step = 1 / (x_.sample_rate * c.sigma);
     double value = std::exp(-0.5 * z * z), ratio = std::exp(-z * step - 0.5 * step * step);
     const double ratio_step = std::exp(-step * step);
     for (size_t k = lo; k < hi; ++k) {
-      out[k - lo] = gain(c, k) * value;
+      out.values[k - lo] = gain(c, k) * value;
       value *= ratio, ratio *= ratio_step;
     }
   }
@@ -351,11 +356,12 @@ bool between_vowels(const BlendSegment& segment, const std::vector<BlendTarget>&
 }
 
 // The target of the Gaussian of the consonants segments[first, last]: the vowel they lead into, or, before
-// a pause or the end, the vowel they follow; -1 if neither is there.
+// a pause or the end, the vowel they follow; -1 if neither is there, or its target has no shape to show (a
+// model that never saw the vowel).
 long coarticulated_target(const std::vector<BlendSegment>& segments, const std::vector<BlendTarget>& targets, size_t first, size_t last) {
-  if (last + 1 < segments.size())
-    if (const long n = target_index(targets, segments[last + 1].group); n >= 0) return n;
-  return first > 0 ? target_index(targets, segments[first - 1].group) : -1;
+  long n = last + 1 < segments.size() ? target_index(targets, segments[last + 1].group) : -1;
+  if (n < 0 && first > 0) n = target_index(targets, segments[first - 1].group);
+  return n >= 0 && dot(targets[static_cast<size_t>(n)].shape, targets[static_cast<size_t>(n)].shape) > 0 ? n : -1;
 }
 
 size_t sample_index(const LipTrajectory& x, double t) {
@@ -438,8 +444,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
     if (options.coarticulate_consonants && between_vowels(s, targets)) {
       size_t last = i;
       while (last + 1 < segments.size() && between_vowels(segments[last + 1], targets)) ++last;
-      const long n = coarticulated_target(segments, targets, i, last);
-      if (n >= 0 && dot(targets[static_cast<size_t>(n)].shape, targets[static_cast<size_t>(n)].shape) > 0) {  // a shape to show
+      if (const long n = coarticulated_target(segments, targets, i, last); n >= 0) {
         const double end = segments[last].end;
         add(window, static_cast<size_t>(n), s.start, end, (s.start + end) / 2, std::max(options.min_sigma, (end - s.start) / 2));
       }
