@@ -293,13 +293,18 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   const size_t n = spans.size();
   LipMotion motion;
 
-  // Candidates of every span, warped onto it over the span plus both cross-fade windows.
+  // Candidates of every span, warped onto it over the span plus both cross-fade windows. Only two spans'
+  // warped candidates are held at a time, for the terms of the overlap between them (all of them at once took
+  // 50 MB for 10 minutes of speech); the chosen ones are warped again for the cross-fade.
   std::vector<Overlap> overlaps;
   for (size_t i = 0; i + 1 < n; ++i) overlaps.push_back(overlap_of(spans[i], spans[i + 1], options.min_overlap));
   std::vector<std::vector<uint32_t>> candidates(n);
-  std::vector<std::vector<WarpedUnit>> warped(n);
+  std::vector<std::pair<long, long>> warp_range(n);  // grid indices each span's candidates are warped over
+  std::vector<WarpedUnit> previous, current;
   std::vector<size_t> counts(n);
   std::vector<std::vector<double>> target_costs(n);
+  const double tau2 = options.gradient_time_scale * options.gradient_time_scale;
+  std::vector<OverlapTerms> terms;
   for (size_t i = 0; i < n; ++i) {
     const VocalicSpan& span = spans[i];
     PlacedUnit placed{span, {span.left, vowel_target(model, timeline.language, span.phone, span.part), span.right}, 0, 0, 1};
@@ -313,15 +318,15 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     for (const Overlap* o : {i > 0 ? &overlaps[i - 1] : nullptr, i + 1 < n ? &overlaps[i] : nullptr})
       if (o && o->joined) lo = std::min(lo, o->lo), hi = std::max(hi, o->hi);
     for (uint32_t u : candidates[i]) target_costs[i].push_back(target_cost(model.units.at(u), span, options));
+    warp_range[i] = {grid_floor(lo) - 1, grid_ceil(hi) + 1};
+    current.clear();
     for (uint32_t u : candidates[i])
-      warped[i].push_back(warp(model.units.at(u), span.bounds, grid_floor(lo) - 1, grid_ceil(hi) + 1, options.max_stretch));
+      current.push_back(warp(model.units.at(u), span.bounds, warp_range[i].first, warp_range[i].second, options.max_stretch));
+    if (i > 0) terms.push_back(overlap_terms(previous, current, overlaps[i - 1], tau2));
+    std::swap(previous, current);
     counts[i] = candidates[i].size();
     motion.units.push_back(std::move(placed));
   }
-
-  const double tau2 = options.gradient_time_scale * options.gradient_time_scale;
-  std::vector<OverlapTerms> terms;
-  for (size_t i = 0; i + 1 < n; ++i) terms.push_back(overlap_terms(warped[i], warped[i + 1], overlaps[i], tau2));
 
   std::vector<double> scales(n, 1.0);
   std::vector<size_t> choice;
@@ -345,7 +350,8 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     const bool joined_before = i > 0 && overlaps[i - 1].joined, joined_after = i + 1 < n && overlaps[i].joined;
     const double own_lo = joined_before ? overlaps[i - 1].lo : spans[i].bounds[0];
     const double own_hi = joined_after ? overlaps[i].hi : spans[i].bounds[3];
-    const WarpedUnit& x = warped[i][choice[i]];
+    const WarpedUnit x = warp(model.units.at(candidates[i][choice[i]]), spans[i].bounds, warp_range[i].first,
+                              warp_range[i].second, options.max_stretch);
     for (long k = std::max(first, grid_ceil(own_lo)); k <= std::min(last, grid_floor(own_hi)); ++k) {
       const double t = grid_time(k);
       double share = 1;
