@@ -14,7 +14,7 @@ packages=(
   libmecab-dev mecab-utils open-jtalk-mecab-naist-jdic open-jtalk
   libcli11-dev nlohmann-json3-dev
   hts-voice-nitech-jp-atr503-m001
-  sox
+  sox time
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
   libdlib-dev libdlib-data
   libcairo2-dev fonts-ipafont-gothic
