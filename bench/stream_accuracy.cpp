@@ -12,7 +12,8 @@
 //
 // --only TEXT runs the rows whose name contains TEXT ("LibriVox", "no text", "s31").
 //
-// Sets: GRID s1 held-out sentences (model/grid_corpus.h validation split), the held-out speakers s26 and s31,
+// Sets: GRID s1 held-out sentences (training/grid_corpus.h validation split), speakers s26 and s31 (streamed
+// against offline, so whether a speaker trained the model matters little here),
 // and a longer recording: the five LibriVox utterances of Debian's pocketsphinx-testdata joined into one
 // (~25 s, one transcript). data/grid-eval is never read.
 #include <algorithm>
@@ -30,7 +31,7 @@
 #include "audio/audio.h"
 #include "core/error.h"
 #include "model/default_model.h"
-#include "model/grid_corpus.h"
+#include "training/grid_corpus.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/synthesize.h"
 #include "text/english.h"
@@ -145,10 +146,9 @@ void print_row(const std::string& set, double lookahead, const Totals& t) {
   std::fflush(stdout);
 }
 
-std::vector<Input> grid_inputs(const std::filesystem::path& grid, GridSplit split, const std::string& speaker) {
+std::vector<Input> grid_inputs(const std::filesystem::path& grid, const std::vector<GridUtteranceId>& ids) {
   std::vector<Input> inputs;
-  for (const GridUtteranceId& id : grid_utterances(grid, split)) {
-    if (!speaker.empty() && id.speaker != speaker) continue;
+  for (const GridUtteranceId& id : ids) {
     inputs.push_back({id.speaker + "/" + id.id, load_audio(grid / id.speaker / "audio" / (id.id + ".flac")),
                       grid_transcript(id.transcript)});
   }
@@ -203,9 +203,9 @@ int main(int argc, char** argv) {
       std::string name;
       std::vector<Input> inputs;
     };
-    std::vector<Set> sets = {{"GRID s1 held-out sentences", grid_inputs(grid, GridSplit::ValidationSentences, "")},
-                             {"GRID s31 (held-out speaker)", grid_inputs(grid, GridSplit::ValidationSpeakers, "s31")},
-                             {"GRID s26 (held-out speaker)", grid_inputs(grid, GridSplit::ValidationSpeakers, "s26")},
+    std::vector<Set> sets = {{"GRID s1 held-out sentences", grid_inputs(grid, grid_utterances(grid, GridSplit::ValidationSentences))},
+                             {"GRID s31", grid_inputs(grid, grid_speaker_utterances(grid, "s31"))},
+                             {"GRID s26", grid_inputs(grid, grid_speaker_utterances(grid, "s26"))},
                              {"LibriVox, 5 utterances joined", librivox_input(librivox)}};
     std::printf("| set | look-ahead s | utterances | audio s | weights r | weights RMSE | shown height r | shown height RMSE | "
                 "lip height r | phone starts within 20 / 50 ms | real-time factor | ms per 100 ms piece (mean / max) |\n");

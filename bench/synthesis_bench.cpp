@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "model/grid_corpus.h"
-#include "model/train.h"
+#include "training/grid_corpus.h"
+#include "training/train.h"
 #include "synth/synthesize.h"
 
 namespace {

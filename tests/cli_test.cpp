@@ -5,6 +5,9 @@
 
 #include <filesystem>
 
+#include "core/tsv.h"
+#include "model/default_model.h"
+#include "model/model_file.h"
 #include "test_support.h"
 
 namespace vocalip::testing {
@@ -256,6 +259,53 @@ TEST(CliCaptureTrain, AModelFromCapturedVideoLoadsAndDrivesSynthesis) {
   CommandResult animate = run_cli("animate --text 'bin blue at f two now' --model " + quoted(dir / "mine.vocalip") + " -o -");
   ASSERT_EQ(animate.exit_code, 0) << animate.err;
   EXPECT_GT(nlohmann::json::parse(animate.out).at("weights").at("a").size(), 10u);
+}
+
+// Adapting the built-in model to one person from their video alone: capture, then train --adapt default.
+TEST(CliCaptureTrain, AdaptingTheDefaultModelToCapturedVideoLearnsThePerson) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid-adapt/s4/video/bbae9n.mpg");
+  TempDir dir;
+  const std::filesystem::path folder = shared_data() / "grid-adapt/s4";
+  std::string tracks;
+  int taken = 0;
+  for (const TsvRow& row : parse_tsv(read_file(folder.parent_path() / "manifest.tsv"))) {
+    if (row.fields[0] != "s4" || taken == 4) continue;
+    const std::string id = row.fields[1], text = row.fields[2];
+    CommandResult capture = run_cli("capture " + quoted(folder / "video" / (id + ".mpg")) + " --text '" + text +
+                                    "' --speaker s4 -q -o " + quoted(dir / (id + ".json")));
+    ASSERT_EQ(capture.exit_code, 0) << capture.err;
+    tracks += " " + quoted(dir / (id + ".json"));
+    ++taken;
+  }
+  ASSERT_EQ(taken, 4);
+  CommandResult adapt = run_cli("train --adapt default" + tracks + " -q -o " + quoted(dir / "s4.vocalip"));
+  ASSERT_EQ(adapt.exit_code, 0) << adapt.err;
+  const UnitModel adapted = load_model(dir / "s4.vocalip");
+  const UnitModel& base = default_model();
+  ASSERT_EQ(adapted.speakers.size(), base.speakers.size() + 1);
+  const SpeakerModel& s4 = adapted.speakers.back();
+  EXPECT_EQ(s4.name, "s4");
+  EXPECT_EQ(s4.utterances, 4u);
+  // README of grid-adapt: 0.02 interocular units at b/p, 0.13 at rest. The neutral is her closed mouth.
+  EXPECT_LT(s4.neutral_height, 0.07);
+  EXPECT_GT(adapted.units.size(), base.units.size());
+  size_t moved = 0;
+  for (size_t n = 0; n < base.targets.size(); ++n) moved += !(adapted.targets[n].shape == base.targets[n].shape);
+  EXPECT_GE(moved, 3u);  // GRID sentences hold most vowels
+  CommandResult animate = run_cli("animate --text 'bin blue at f two now' --model " + quoted(dir / "s4.vocalip") + " -o -");
+  ASSERT_EQ(animate.exit_code, 0) << animate.err;
+
+  // Bad input: one line, non-zero exit, nothing written.
+  const std::filesystem::path out = dir / "never.vocalip";
+  const std::string first_track = tracks.substr(1, tracks.find(' ', 1) - 1);
+  expect_one_line_error(run_cli("train --adapt default " + first_track + " -o " + quoted(out)), "at least 2");
+  std::string damaged = read_file(dir / "s4.vocalip");
+  damaged[damaged.size() / 2] ^= 0x55;
+  write_file(dir / "damaged.vocalip", damaged);
+  expect_one_line_error(run_cli("train --adapt " + quoted(dir / "damaged.vocalip") + tracks + " -o " + quoted(out)), "damaged.vocalip");
+  expect_one_line_error(run_cli("train --adapt " + quoted(dir / "s4.vocalip") + tracks + " -o " + quoted(out)), "already in the base model");
+  expect_one_line_error(run_cli("train --adapt default " + quoted(shared_data() / "grid") + " -o " + quoted(out)), "corpus folder");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(CliCaptureTrain, CaptureWithoutATranscriptIsRefusedBeforeTracking) {

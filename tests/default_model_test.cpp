@@ -1,5 +1,5 @@
-// The default model built into the library (data/model/default.vocalip): trained from GRID s1 with phone
-// timelines from the forced aligner (model/grid_training.h, scripts/train_default_model.sh).
+// The default model built into the library (data/model/default.vocalip): trained from the GRID training
+// speakers with phone timelines from the forced aligner (training/grid_training.h, scripts/train_default_model.sh).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +12,7 @@
 #include "core/embedded_data.h"
 #include "core/error.h"
 #include "model/default_model.h"
-#include "model/grid_training.h"
+#include "training/grid_training.h"
 #include "model/model_file.h"
 #include "model/vocalic_units.h"
 #include "test_support.h"
@@ -62,27 +62,43 @@ TEST(DefaultModel, IsBuiltInAsCommittedAndParsedOnce) {
 
 TEST(DefaultModel, SpeakersAndUnitsAreTheTrainingSplits) {
   const UnitModel& model = default_model();
-  ASSERT_EQ(model.speakers.size(), 1u);  // s26 and s31 are validation speakers
-  const SpeakerModel& s1 = model.speakers[0];
-  EXPECT_EQ(s1.name, "s1");
-  EXPECT_GE(s1.utterances, 850u);  // 873 in the split, minus any low-confidence alignment
-  EXPECT_LE(s1.utterances, 873u);
-  uint32_t dropped = 0;
-  for (const auto& [reason, count] : s1.dropped) dropped += count;
-  EXPECT_EQ(s1.units_accepted + dropped, s1.units_found);
-  EXPECT_LT(dropped, s1.units_found / 20);  // aligned phones: few units are unusable
-  EXPECT_GT(s1.units_accepted, 8 * s1.utterances);  // GRID sentences have 6 words, about 8 vowel segments
+  ASSERT_GE(model.speakers.size(), 2u);  // every GRID training speaker (the corpus README lists them)
+  const SpeakerModel* s1 = nullptr;
+  for (const SpeakerModel& speaker : model.speakers) {
+    if (speaker.name == kGridMainSpeaker) s1 = &speaker;
+    uint32_t dropped = 0;
+    for (const auto& [reason, count] : speaker.dropped) dropped += count;
+    EXPECT_EQ(speaker.units_accepted + dropped, speaker.units_found) << speaker.name;
+    EXPECT_LT(dropped, speaker.units_found / 5) << speaker.name;
+    EXPECT_GT(speaker.units_accepted, 5 * speaker.utterances) << speaker.name;  // about 8 vowel segments a sentence
+    // The neutral is the closed mouth, found at the bilabials: below 0.07 interocular units for every speaker,
+    // also those who rest with their lips apart (README of the corpus: s2 0.21, s5 0.18 at rest).
+    EXPECT_GT(speaker.neutral_height, 0.0) << speaker.name;
+    EXPECT_LT(speaker.neutral_height, 0.07) << speaker.name;
+    EXPECT_GT(speaker.height_scale, 0.08) << speaker.name;  // open vowels reach 0.14-0.31 above it
+  }
+  ASSERT_NE(s1, nullptr);
+  EXPECT_GE(s1->utterances, 850u);  // 873 in the split, minus any low-confidence alignment
+  EXPECT_LE(s1->utterances, 873u);
+  EXPECT_LT(s1->units_found - s1->units_accepted, s1->units_found / 20);  // aligned phones: few units are unusable
   // Representatives only: every exact key keeps at most 16 of its pool, and no unit is kept twice.
   for (const auto& [key, inst] : model.instances) {
     EXPECT_LE(inst.units.size(), 16u) << key.text();
     EXPECT_GE(inst.pool, inst.units.size()) << key.text();
   }
-  // README: s1's closed mouth reads about 0.04 interocular units.
-  EXPECT_GT(s1.neutral_height, 0.02);
-  EXPECT_LT(s1.neutral_height, 0.07);
 }
 
-TEST(DefaultModel, TargetShapesAreWhatS1sLipsDo) {
+// The trained speakers are the manifest's: none missing, none from elsewhere (the corpus grows; the model is
+// retrained with it).
+TEST(DefaultModel, HoldsEveryTrainingSpeakerOfTheCorpus) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");
+  std::set<std::string> in_model, in_corpus;
+  for (const SpeakerModel& s : default_model().speakers) in_model.insert(s.name);
+  for (const GridUtteranceId& u : grid_utterances(grid_dir(), GridSplit::Training)) in_corpus.insert(u.speaker);
+  EXPECT_EQ(in_model, in_corpus) << "retrain with scripts/train_default_model.sh";
+}
+
+TEST(DefaultModel, TargetShapesAreWhatTheSpeakersLipsDo) {
   const UnitModel& model = default_model();
   const auto a = target(model, "a").shape, i = target(model, "i").shape, u = target(model, "u").shape,
              e = target(model, "e").shape, o = target(model, "o").shape;
@@ -100,8 +116,9 @@ TEST(DefaultModel, TargetShapesAreWhatS1sLipsDo) {
     EXPECT_GT(t.height, 0.2);  // every vowel opens beyond the closed mouth, within the speaker's range
     EXPECT_LT(t.height, 1.2);
   }
-  // The monophthongs with many peaks keep their phonetic targets.
-  for (const auto& [phone, expected] : std::map<std::string, std::string>{{"AE", "a"}, {"IH", "i"}, {"IY", "i"}, {"UW", "u"}, {"EH", "e"}, {"AO", "o"}}) {
+  // The monophthongs with many peaks keep their phonetic targets. (AE, in GRID's "at", peaks between a and i,
+  // which GRID's lips open alike: it goes to whichever its peak is nearer.)
+  for (const auto& [phone, expected] : std::map<std::string, std::string>{{"IH", "i"}, {"IY", "i"}, {"UW", "u"}, {"EH", "e"}, {"AO", "o"}}) {
     const VowelTarget& v = vowel_entry(model, phone);
     EXPECT_TRUE(v.learned[0]) << phone;
     EXPECT_EQ(v.targets[0], expected) << phone;
@@ -213,13 +230,13 @@ TEST(DefaultModel, RetrainingASubsetGivesIdenticalBytes) {
   EXPECT_NE(bytes, serialize_model(default_model()));  // a subset is not the whole split
 }
 
-// Every (group, vowel, group) key of the held-out sentences and speakers, as aligned, finds units: its own, or
+// Every (group, vowel, group) key of the held-out sentences, as aligned, finds units: its own, or
 // an explicit back-off (one side generalised, or the vowel alone).
 TEST(DefaultModel, CoversTheValidationKeysOrBacksOffExplicitly) {
-  VOCALIP_REQUIRE_SHARED_DATA("grid/s26/audio");
+  VOCALIP_REQUIRE_SHARED_DATA("grid/s1/audio");
   const UnitModel& model = default_model();
-  for (GridSplit split : {GridSplit::ValidationSentences, GridSplit::ValidationSpeakers}) {
-    const AlignedGridCorpus corpus = align_grid_corpus(grid_dir(), split);
+  {
+    const AlignedGridCorpus corpus = align_grid_corpus(grid_dir(), GridSplit::ValidationSentences);
     std::set<UnitKey> keys;
     std::map<int, size_t> spans_by_backoff, keys_by_backoff;
     std::string backed_off;
@@ -237,7 +254,7 @@ TEST(DefaultModel, CoversTheValidationKeysOrBacksOffExplicitly) {
         ++keys_by_backoff[found.backoff];
         if (found.backoff > 0) backed_off += " " + key.text() + " -> " + found.key.text();
       }
-    const char* name = split == GridSplit::ValidationSentences ? "validation sentences (s1)" : "validation speakers (s26, s31)";
+    const char* name = "validation sentences (s1)";
     std::cout << name << ": " << corpus.utterances.size() << " utterances, " << corpus.low_confidence.size()
               << " low-confidence; " << keys.size() << " distinct keys: " << keys_by_backoff[0] << " exact, "
               << keys_by_backoff[1] << " one side backed off, " << keys_by_backoff[2] << " vowel only; vowel spans: "

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <set>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -127,19 +129,25 @@ std::vector<ManifestRow> grid_manifest() {
 
 TEST(LipTrackOnGrid, EveryCsvImportsWithTheManifestFrameCounts) {
   VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");
+  // The corpus grows: every manifest row must import with its own counts, and every lip CSV of a speaker
+  // folder must have a row (nothing measured goes unlisted).
   auto manifest = grid_manifest();
-  ASSERT_EQ(manifest.size(), 991u);
-  size_t damaged = 0;
+  ASSERT_FALSE(manifest.empty());
+  std::set<std::string> listed;
   for (const ManifestRow& row : manifest) {
+    EXPECT_TRUE(listed.insert(row.speaker + "/" + row.id).second) << "listed twice: " << row.speaker << "/" << row.id;
     auto path = testing::shared_data() / "grid" / row.speaker / "lips" / (row.id + ".csv");
     LipTrack raw = parse_grid_lip_csv(testing::read_file(path), path.string());
-    ASSERT_EQ(raw.frames.size(), row.frames) << row.id;
+    ASSERT_EQ(raw.frames.size(), row.frames) << row.speaker << "/" << row.id;
     size_t valid = std::count_if(raw.frames.begin(), raw.frames.end(), [](const LipFrame& f) { return f.valid; });
-    EXPECT_EQ(valid, row.face_ok) << row.id;
+    EXPECT_EQ(valid, row.face_ok) << row.speaker << "/" << row.id;
     EXPECT_NEAR(raw.frames[1].time - raw.frames[0].time, 0.04, 1e-9);
-    damaged += valid < row.frames;
   }
-  EXPECT_EQ(damaged, 11u);  // the damaged first GOPs listed in the README's "Known problems"
+  for (const auto& speaker : std::filesystem::directory_iterator(testing::shared_data() / "grid")) {
+    if (!std::filesystem::is_directory(speaker.path() / "lips")) continue;
+    for (const auto& csv : std::filesystem::directory_iterator(speaker.path() / "lips"))
+      EXPECT_TRUE(listed.count(speaker.path().filename().string() + "/" + csv.path().stem().string())) << csv.path();
+  }
 }
 
 TEST(LipTrackOnGrid, DamagedFramesStayInvalidAfterBridging) {

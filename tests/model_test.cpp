@@ -4,15 +4,18 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "core/error.h"
-#include "model/grid_corpus.h"
+#include "core/tsv.h"
+#include "training/adapt.h"
+#include "training/grid_corpus.h"
 #include "model/model_file.h"
 #include "model/model_info.h"
-#include "model/train.h"
+#include "training/train.h"
 #include "model/vocalic_units.h"
-#include "model/word_timeline.h"
+#include "training/word_timeline.h"
 #include "test_support.h"
 
 namespace vocalip {
@@ -100,9 +103,10 @@ TEST(VocalicSpans, TimelineEdgesActAsPauses) {
 
 // ---- training on synthetic lips ----
 
-// Lips that follow the phones: each vowel opens towards a shape of its own, consonants and pauses rest.
+// Lips that follow the phones: each vowel opens towards a shape of its own (scaled by `amplitude`), consonants
+// rest closed, pauses rest at `pause_height` (many people rest with their lips apart).
 TrainingUtterance synthetic_utterance(const std::string& speaker, const std::string& id, const Timeline& timeline,
-                                      double pixels_per_unit) {
+                                      double pixels_per_unit, double pause_height = 0.04, double amplitude = 1.0) {
   auto shape = [](const std::string& phone) -> std::pair<double, double> {
     if (phone == "AA") return {0.05, 0.20};
     if (phone == "IY") return {0.08, 0.05};
@@ -116,8 +120,9 @@ TrainingUtterance synthetic_utterance(const std::string& speaker, const std::str
     for (const PhoneSegment& s : timeline.segments)
       if (t >= s.start && t < s.end) {
         double bump = std::sin(M_PI * (t - s.start) / (s.end - s.start));
-        w += shape(s.phone).first * bump;
-        h += shape(s.phone).second * bump;
+        w += amplitude * shape(s.phone).first * bump;
+        h += amplitude * shape(s.phone).second * bump;
+        if (s.phone == kPause) h = pause_height;
       }
     const double face = 46 * pixels_per_unit;
     u.lips.frames.push_back({t, w * face, h * face, 0, face, true, false});
@@ -125,14 +130,24 @@ TrainingUtterance synthetic_utterance(const std::string& speaker, const std::str
   return u;
 }
 
-std::vector<TrainingUtterance> synthetic_corpus() {
+std::vector<TrainingUtterance> synthetic_speaker(const std::string& name, int utterances, double pixels_per_unit,
+                                                 double pause_height, double amplitude, int offset = 0) {
   std::vector<TrainingUtterance> corpus;
   const std::vector<std::string> vowels = {"AA", "IY", "UW"};
-  for (int i = 0; i < 30; ++i) {
+  for (int i = offset; i < offset + utterances; ++i) {
     const std::string& v = vowels[i % 3];
     double d = 0.12 + 0.01 * (i % 5);
     Timeline t = english({{"sil", 0.6}, {"B", 0.08}, {v, d}, {"T", 0.07}, {vowels[(i + 1) % 3], d}, {"sil", 0.6}});
-    corpus.push_back(synthetic_utterance(i % 2 ? "alice" : "bob", "u" + std::to_string(i), t, i % 2 ? 1.0 : 1.3));
+    corpus.push_back(synthetic_utterance(name, "u" + std::to_string(i), t, pixels_per_unit, pause_height, amplitude));
+  }
+  return corpus;
+}
+
+std::vector<TrainingUtterance> synthetic_corpus() {
+  std::vector<TrainingUtterance> corpus;
+  for (int i = 0; i < 30; ++i) {
+    auto one = synthetic_speaker(i % 2 ? "alice" : "bob", 1, i % 2 ? 1.0 : 1.3, 0.04, 1.0, i);
+    corpus.push_back(std::move(one.front()));
   }
   return corpus;
 }
@@ -212,9 +227,100 @@ TEST(Training, UnusableInputIsAnError) {
   auto corpus = synthetic_corpus();
   corpus.push_back(corpus.front());
   EXPECT_NE(error_of([&] { train_model(corpus); }).find("twice"), std::string::npos);
-  TrainingUtterance no_pause = synthetic_corpus().front();
-  no_pause.timeline = english({{"B", 1.0}, {"AA", 1.0}, {"T", 1.0}});
-  EXPECT_NE(error_of([&] { train_model({no_pause}); }).find("neutral"), std::string::npos);
+  TrainingUtterance untracked = synthetic_corpus().front();
+  for (LipFrame& f : untracked.lips.frames) f.valid = f.time < 0.6;  // the face is lost when the speech starts
+  EXPECT_NE(error_of([&] { train_model({untracked}); }).find("no validly tracked frame during speech"), std::string::npos);
+}
+
+// Two speakers, one who rests with the lips apart and moves them less: each keeps their own neutral (the
+// closed mouth at the bilabials, not the open rest of the pauses) and range, so their units agree.
+TEST(Training, EachSpeakerKeepsTheirOwnNeutralAndRange) {
+  auto corpus = synthetic_speaker("closed", 12, 1.0, 0.04, 1.0);
+  for (TrainingUtterance& u : synthetic_speaker("apart", 12, 1.2, 0.20, 0.6)) corpus.push_back(std::move(u));
+  const UnitModel model = train_model(corpus);
+  ASSERT_EQ(model.speakers.size(), 2u);
+  const SpeakerModel& apart = model.speakers[0];
+  const SpeakerModel& closed = model.speakers[1];
+  EXPECT_EQ(apart.name, "apart");
+  EXPECT_NEAR(apart.neutral_height, 0.04, 0.01);  // at the B, not the 0.20 of its pauses
+  EXPECT_NEAR(closed.neutral_height, 0.04, 0.01);
+  EXPECT_NEAR(apart.height_scale / closed.height_scale, 0.6, 0.05);
+  EXPECT_NEAR(apart.width_scale / closed.width_scale, 0.6, 0.05);
+  // Normalised, the same vowel of either speaker opens alike (the middle of the vowel: its ends may touch the
+  // open pause of the speaker who rests apart).
+  std::map<uint32_t, float> middle;
+  for (const Unit& u : model.units)
+    if (u.phone == "AA") middle[u.speaker] = std::max(middle[u.speaker], u.parts[kVowelPart][u.parts[kVowelPart].size() / 2].height);
+  ASSERT_EQ(middle.size(), 2u);
+  EXPECT_NEAR(middle[0], middle[1], 0.1);
+  EXPECT_GT(middle[0], 0.5);
+}
+
+TEST(Training, SpeakerBalanceWeighsSmallSpeakersInTheTargets) {
+  // One speaker with much data, two with little whose lips move the other way across (mirrored width).
+  auto corpus = synthetic_speaker("big", 30, 1.0, 0.04, 1.0);
+  for (const char* name : {"small1", "small2"})
+    for (TrainingUtterance& u : synthetic_speaker(name, 6, 1.0, 0.04, 1.0)) {
+      for (LipFrame& f : u.lips.frames) f.width = 1.8 * f.face_scale - f.width;
+      corpus.push_back(std::move(u));
+    }
+  TrainingOptions unbalanced, balanced;
+  unbalanced.speaker_balance = 0, balanced.speaker_balance = 1;
+  const float big_i = target(train_model(synthetic_speaker("big", 30, 1.0, 0.04, 1.0)), "i").shape.width;
+  ASSERT_GT(big_i, 0.5f);
+  EXPECT_NEAR(target(train_model(corpus, unbalanced), "i").shape.width, big_i, 0.05);  // the majority's median
+  EXPECT_LT(target(train_model(corpus, balanced), "i").shape.width, 0);  // every speaker alike: two of three mirror it
+}
+
+// ---- adaptation to one person ----
+
+TEST(Adaptation, AddsThePersonKeepsTheBaseAndMovesTargetsTowardTheirs) {
+  const UnitModel base = train_model(synthetic_speaker("base", 30, 1.0, 0.04, 1.0));
+  // The person rests with the lips apart and rounds where the base spreads (mirrored width).
+  auto person = synthetic_speaker("anna", 9, 1.4, 0.18, 1.0);
+  for (TrainingUtterance& u : person)
+    for (LipFrame& f : u.lips.frames) f.width = 1.8 * f.face_scale - f.width;
+  const UnitModel own = train_model(person);
+  const UnitModel adapted = adapt_model(base, person);
+  ASSERT_EQ(adapted.speakers.size(), 2u);
+  EXPECT_EQ(adapted.speakers[0], base.speakers[0]);
+  const SpeakerModel& anna = adapted.speakers[1];
+  EXPECT_EQ(anna.name, "anna");
+  EXPECT_NEAR(anna.neutral_height, 0.04, 0.01);  // her closed mouth, not her open rest
+  EXPECT_EQ(anna.neutral_height, own.speakers[0].neutral_height);
+  EXPECT_EQ(anna.height_scale, own.speakers[0].height_scale);
+  // Every base unit is kept as it was; hers come after.
+  ASSERT_GT(adapted.units.size(), base.units.size());
+  for (size_t i = 0; i < base.units.size(); ++i) EXPECT_EQ(adapted.units[i], base.units[i]);
+  for (size_t i = base.units.size(); i < adapted.units.size(); ++i) EXPECT_EQ(adapted.units[i].speaker, 1u);
+  // Where she has units, the key offers hers first, then a few of the base's.
+  const KeyInstances& key = adapted.instances.at({"bilabial", "i", "coronal"});
+  EXPECT_EQ(adapted.units[key.units.front()].speaker, 1u);
+  EXPECT_EQ(adapted.units[key.units.back()].speaker, 0u);
+  // Each target she has peaks of lies between the base's and her own.
+  for (const char* name : {"a", "i", "u"}) {
+    const LipPoint b = target(base, name).shape, o = target(own, name).shape, a = target(adapted, name).shape;
+    EXPECT_LT(std::hypot(a.width - o.width, a.height - o.height), std::hypot(b.width - o.width, b.height - o.height)) << name;
+    EXPECT_LT(std::hypot(a.width - b.width, a.height - b.height), std::hypot(b.width - o.width, b.height - o.height)) << name;
+  }
+  EXPECT_LT(target(adapted, "i").shape.width, target(base, "i").shape.width);
+  // The adapted model is a model like any other: it saves and loads, and synthesis can use it.
+  EXPECT_EQ(parse_model(serialize_model(adapted), "adapted"), adapted);
+}
+
+TEST(Adaptation, UnusableTracksAreAClearError) {
+  const UnitModel base = train_model(synthetic_corpus());
+  EXPECT_NE(error_of([&] { adapt_model(base, {}); }).find("no lip tracks"), std::string::npos);
+  auto untracked = synthetic_speaker("anna", 4, 1.0, 0.04, 1.0);
+  for (TrainingUtterance& u : untracked)
+    for (LipFrame& f : u.lips.frames) f.valid = false;
+  EXPECT_NE(error_of([&] { adapt_model(base, untracked); }).find("no validly tracked frame"), std::string::npos);
+  EXPECT_NE(error_of([&] { adapt_model(base, synthetic_speaker("anna", 1, 1.0, 0.04, 1.0)); }).find("at least 2"), std::string::npos);
+  auto two_people = synthetic_speaker("anna", 2, 1.0, 0.04, 1.0);
+  two_people.push_back(synthetic_speaker("ben", 1, 1.0, 0.04, 1.0, 5).front());
+  EXPECT_NE(error_of([&] { adapt_model(base, two_people); }).find("one person"), std::string::npos);
+  EXPECT_NE(error_of([&] { adapt_model(base, synthetic_speaker("alice", 3, 1.0, 0.04, 1.0)); }).find("already in the base model"),
+            std::string::npos);
 }
 
 TEST(UnitLookup, BacksOffToTheMoreConstrainingContextThenTheVowel) {
@@ -278,22 +384,41 @@ TEST(ModelInfo, ListsSpeakersKeysAndTargets) {
 
 // ---- GRID ----
 
-TEST(GridCorpus, SplitIsDisjointAndKeepsValidationSpeakersOut) {
+TEST(GridCorpus, SplitIsDisjointAndEveryFoldHoldsItsSpeakerOut) {
   VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");
   const auto grid = testing::shared_data() / "grid";
+  // Counted from the manifest, so the test follows the corpus as it grows.
+  std::map<std::string, size_t> rows;
+  for (const TsvRow& row : parse_tsv(testing::read_file(grid / "manifest.tsv")))
+    if (row.fields[0] != "speaker") ++rows[row.fields[0]];
   auto training = grid_utterances(grid, GridSplit::Training);
   auto sentences = grid_utterances(grid, GridSplit::ValidationSentences);
-  auto speakers = grid_utterances(grid, GridSplit::ValidationSpeakers);
-  EXPECT_EQ(training.size() + sentences.size(), 970u);
-  EXPECT_EQ(sentences.size(), 97u);
-  EXPECT_EQ(speakers.size(), 21u);
-  std::set<std::string> train_ids;
+  size_t all = 0;
+  for (const auto& [speaker, count] : rows) all += count;
+  EXPECT_EQ(training.size() + sentences.size(), all);
+  EXPECT_EQ(sentences.size(), rows.at(kGridMainSpeaker) / kGridHeldOutEvery);
+  std::set<std::string> train_ids, train_speakers;
   for (const auto& u : training) {
-    EXPECT_EQ(u.speaker, "s1");
-    train_ids.insert(u.id);
+    EXPECT_TRUE(train_ids.insert(u.speaker + "/" + u.id).second) << u.id;
+    train_speakers.insert(u.speaker);
   }
-  for (const auto& u : sentences) EXPECT_FALSE(train_ids.count(u.id)) << u.id;
-  for (const auto& u : speakers) EXPECT_NE(u.speaker, "s1");
+  EXPECT_EQ(train_speakers.size(), rows.size());  // every speaker trains the default model
+  for (const auto& u : sentences) {
+    EXPECT_EQ(u.speaker, kGridMainSpeaker);
+    EXPECT_FALSE(train_ids.count(u.speaker + "/" + u.id)) << u.id;
+  }
+  const auto folds = grid_fold_speakers(grid);
+  EXPECT_EQ(folds.size() + 1, rows.size());
+  for (const std::string& held_out : folds) {
+    EXPECT_NE(held_out, kGridMainSpeaker);
+    const auto rest = grid_training_without(grid, held_out);
+    const auto validation = grid_speaker_utterances(grid, held_out);
+    EXPECT_EQ(validation.size(), rows.at(held_out));
+    EXPECT_EQ(rest.size() + validation.size(), training.size()) << held_out;
+    for (const auto& u : rest) EXPECT_NE(u.speaker, held_out);
+    for (const auto& u : validation) EXPECT_EQ(u.speaker, held_out);
+  }
+  EXPECT_NE(error_of([&] { grid_speaker_utterances(grid, "s99"); }).find("no speaker 's99'"), std::string::npos);
 }
 
 TEST(GridCorpus, WordAlignmentGivesAPhoneTimeline) {
@@ -322,6 +447,7 @@ std::vector<TrainingUtterance> grid_training(size_t every) {
   const auto grid = testing::shared_data() / "grid";
   std::vector<TrainingUtterance> out;
   auto ids = grid_utterances(grid, GridSplit::Training);
+  std::erase_if(ids, [](const GridUtteranceId& u) { return u.speaker != kGridMainSpeaker; });
   for (size_t i = 0; i < ids.size(); i += every) out.push_back(load_grid_utterance(grid, ids[i]));
   return out;
 }

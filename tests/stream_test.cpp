@@ -16,7 +16,7 @@
 #include "audio/audio.h"
 #include "core/error.h"
 #include "model/default_model.h"
-#include "model/grid_corpus.h"
+#include "training/grid_corpus.h"
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
 #include "text/english.h"

@@ -8,8 +8,8 @@
 
 #include "core/error.h"
 #include "model/default_model.h"
-#include "model/grid_corpus.h"
-#include "model/train.h"
+#include "training/grid_corpus.h"
+#include "training/train.h"
 #include "phones/phone_set.h"
 #include "synth/band_matrix.h"
 #include "synth/synthesize.h"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "model/grid_training.h"
+#include "training/grid_training.h"
 #include "model/model_file.h"
 #include "model/model_info.h"
 

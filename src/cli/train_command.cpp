@@ -1,5 +1,7 @@
 // vocalip train CORPUS... -o MODEL
+// vocalip train --adapt BASE_MODEL TRACK... -o MODEL
 // CORPUS: labelled lip tracks (vocalip capture) or a GRID corpus folder (with manifest.tsv; its training split).
+// --adapt: the base model (a file, or "default" for the built-in one) adapted to the one person of the tracks.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -7,10 +9,11 @@
 #include "capture/labelled_track.h"
 #include "cli/commands.h"
 #include "core/error.h"
-#include "model/grid_training.h"
+#include "training/adapt.h"
+#include "training/grid_training.h"
 #include "model/model_file.h"
 #include "model/model_info.h"
-#include "model/train.h"
+#include "training/train.h"
 
 namespace vocalip::cli {
 namespace {
@@ -18,6 +21,7 @@ namespace {
 struct TrainOptions {
   std::vector<std::string> corpora;
   std::string output;
+  std::string adapt;  // base model: a path, or "default"
   bool quiet = false;
 };
 
@@ -28,6 +32,8 @@ bool is_grid_corpus(const std::filesystem::path& path) {
 int run_train(const TrainOptions& options) {
   std::vector<TrainingUtterance> utterances;
   for (const std::string& corpus : options.corpora) {
+    if (is_grid_corpus(corpus) && !options.adapt.empty())
+      throw Error("--adapt takes one person's lip tracks (vocalip capture), not a corpus folder ('" + corpus + "')");
     if (is_grid_corpus(corpus)) {
       ProgressLine line("aligning " + corpus, !options.quiet);
       AlignedGridCorpus grid = align_grid_corpus(corpus, GridSplit::Training, std::ref(line));
@@ -40,7 +46,14 @@ int run_train(const TrainOptions& options) {
     utterances.push_back({track.speaker, track.utterance.empty() ? corpus : track.utterance,
                           bridge_short_gaps(std::move(track.lips)), std::move(track.timeline)});
   }
-  UnitModel model = train_model(utterances);
+  if (!options.adapt.empty() && utterances.empty()) throw Error("--adapt needs the person's lip tracks (vocalip capture)");
+  UnitModel model;
+  if (options.adapt.empty()) {
+    model = train_model(utterances);
+  } else {
+    const ChosenModel base(options.adapt == "default" ? "" : options.adapt);
+    model = adapt_model(base.get(), utterances);
+  }
   save_model(model, options.output);
   if (!options.quiet) std::cerr << model_info(model);
   return 0;
@@ -53,6 +66,8 @@ Run add_train_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("train", "Train a vocalic-unit model from labelled lip tracks or a GRID corpus");
   command->add_option("corpus", options->corpora, "Labelled lip tracks (.json from vocalip capture) or GRID corpus folders")->required();
   command->add_option("-o,--output", options->output, "Model file to write")->required();
+  command->add_option("--adapt", options->adapt,
+                      "Adapt this model (a file, or 'default' for the built-in one) to the one person of the tracks");
   command->add_flag("-q,--quiet", options->quiet, "No progress or model summary on stderr");
   return [command, options] { return command->parsed() ? run_train(*options) : -1; };
 }
