@@ -1,52 +1,41 @@
-// Accuracy of speech-animation synthesis on real lips (issues 4 and 11), on
-// what users get: every timeline comes from the forced aligner on the
-// utterance's audio (a fresh Aligner per utterance, as
-// training/grid_training.cpp does). Prints one table; every row comes from this
-// one run.
+// Accuracy of speech-animation synthesis on real lips (issues 4 and 11), on what users get: every timeline comes from
+// the forced aligner on the utterance's audio (a fresh Aligner per utterance, as training/grid_training.cpp does).
+// Prints one table; every row comes from this one run.
 //
 //   synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE
 //   ...] [--compare-model FILE]
 //                      [--grid-adapt DIR] [--grid-eval DIR]
 //
-// Validation holds whole speakers out (training/grid_corpus.h): each speaker
-// but s1 is left out in turn and validated by a model trained on the rest (s1's
-// training sentences and the other small speakers); s1's held-out sentences are
-// validated by the model of the whole training split, which is how
-// data/model/default.vocalip is made (the run says whether its model is
-// byte-identical to the embedded one). Every choice of parameters is made here
-// (--set), never on the evaluation set.
+// Validation holds whole speakers out (training/grid_corpus.h): each speaker but s1 is left out in turn and validated
+// by a model trained on the rest (s1's training sentences and the other small speakers); s1's held-out sentences are
+// validated by the model of the whole training split, which is how data/model/default.vocalip is made (the run says
+// whether its model is byte-identical to the embedded one). Every choice of parameters is made here (--set), never on
+// the evaluation set.
 //
-// Each validation speaker's measured lips are normalised with their own neutral
-// and range (the trainer's speaker_normalisation over their lips and aligned
-// timelines: a rig or a user calibrates to their own face); s1's with the
-// model's. Scores: Pearson r of height and width, for the estimated trajectory
-// (eq. 1) and for the lips the weights show (sum K_n w_n, eq. 2), on two
-// selections of validly tracked frames: speech frames (from 0.1 s before the
-// first GRID word to 0.1 s after the last: a rig rests closed while many people
-// rest with their lips apart) and the whole clip (the timeline's span). Pooled
-// rows z-score each speaker's frames (estimate and measurement apart), then
-// pool. "closure on a rig": the share of p/b/m whose shown height reaches
-// kRigClosedHeight within a video frame of the phone (every vowel weight near
-// 0: the rig's mouth is shut).
+// Each validation speaker's measured lips are normalised with their own neutral and range (the trainer's
+// speaker_normalisation over their lips and aligned timelines: a rig or a user calibrates to their own face); s1's
+// with the model's. Scores: Pearson r of height and width, for the estimated trajectory (eq. 1) and for the lips the
+// weights show (sum K_n w_n, eq. 2), on two selections of validly tracked frames: speech frames (from 0.1 s before
+// the first GRID word to 0.1 s after the last: a rig rests closed while many people rest with their lips apart) and
+// the whole clip (the timeline's span). Pooled rows z-score each speaker's frames (estimate and measurement apart),
+// then pool. "closure on a rig": the share of p/b/m whose shown height reaches kRigClosedHeight within a video frame
+// of the phone (every vowel weight near 0: the rig's mouth is shut).
 //
-// Methods: this method; the two baselines (timing only: hold targets with
-// linear ramps; Gaussian interpolation), with the same model's target shapes;
-// "one-speaker model": this method with a model trained on s1's training
-// sentences alone (today's recipe before issue 11, with this trainer);
+// Methods: this method; the two baselines (timing only: hold targets with linear ramps; Gaussian interpolation), with
+// the same model's target shapes; "one-speaker model": this method with a model trained on s1's training sentences
+// alone (today's recipe before issue 11, with this trainer);
 // --compare-model FILE adds this method with any model file (an earlier
 // default, `git show REV:data/model/default.vocalip`); and ablations.
 //
 // --grid-adapt DIR (../shared/data/grid-adapt) adds the adaptation to one
-// person: each speaker folder's videos are captured by vocalip's own capture
-// and aligned (as `vocalip capture`), split in two by position (even, odd); the
-// default model is adapted (training/adapt.h) to one half and scored on the
-// other's measured lips (the folder's lips CSVs), both ways, against the
-// default model and a model trained on the half alone.
+// person: each speaker folder's videos are captured by vocalip's own capture and aligned (as `vocalip capture`),
+// split in two by position (even, odd); the default model is adapted (training/adapt.h) to one half and scored on the
+// other's measured lips (the folder's lips CSVs), both ways, against the default model and a model trained on the
+// half alone.
 //
 // --grid-eval DIR (../shared/data/grid-eval) adds the final measurement on the
-// evaluation set with the default model: its utterances that kept their video,
-// lips captured by vocalip, timelines aligned from the video's audio; refused
-// with --set (that set never chooses parameters).
+// evaluation set with the default model: its utterances that kept their video, lips captured by vocalip, timelines
+// aligned from the video's audio; refused with --set (that set never chooses parameters).
 // --timeline-cache DIR keeps the aligned timelines as JSON labels in DIR and
 // reuses them (for repeated runs; delete DIR when the aligner changes).
 #include <algorithm>
@@ -83,8 +72,7 @@ using namespace vocalip;
 constexpr double kEvaluationFps = 100;             // the weights are continuous; 100 fps resolves them
 constexpr double kClosureToleranceSeconds = 0.04;  // one GRID video frame (the lips are measured at 25 fps)
 constexpr double kSpeechMarginSeconds = 0.1;       // speech frames: this far around the GRID words
-// A rig's mouth is closed only where its vowel weights are near 0 (its neutral
-// shape is the closed mouth).
+// A rig's mouth is closed only where its vowel weights are near 0 (its neutral shape is the closed mouth).
 constexpr double kRigClosedHeight = 0.05;
 
 struct Measured {
@@ -93,9 +81,9 @@ struct Measured {
   std::vector<bool> valid;
 };
 
-Measured normalise(const LipTrack &track, const SpeakerModel &speaker) {
+Measured normalise(const LipTrack& track, const SpeakerModel& speaker) {
   Measured out;
-  for (const LipFrame &f : track.frames) {
+  for (const LipFrame& f : track.frames) {
     out.times.push_back(f.time);
     out.lips.push_back({(f.width / f.face_scale - speaker.neutral_width) / speaker.width_scale,
                         (f.inner_height / f.face_scale - speaker.neutral_height) / speaker.height_scale});
@@ -104,13 +92,12 @@ Measured normalise(const LipTrack &track, const SpeakerModel &speaker) {
   return out;
 }
 
-// A speaker's own neutral and range from their lips and aligned timelines, as
-// the trainer finds them.
-SpeakerModel own_normalisation(const std::string &name, const std::vector<TrainingUtterance> &utterances) {
+// A speaker's own neutral and range from their lips and aligned timelines, as the trainer finds them.
+SpeakerModel own_normalisation(const std::string& name, const std::vector<TrainingUtterance>& utterances) {
   std::vector<std::vector<ScaledFrame>> frames;
   frames.reserve(utterances.size());
   std::vector<SpeakerTake> takes;
-  for (const TrainingUtterance &u : utterances) {
+  for (const TrainingUtterance& u : utterances) {
     frames.push_back(scaled_frames(u.lips));
     if (!u.timeline.low_confidence) takes.push_back({&frames.back(), &u.timeline});
   }
@@ -124,29 +111,27 @@ struct Utterance {
          speech_end = 0;  // kSpeechMarginSeconds around the GRID words
 };
 
-// One row group of the table: one speaker's utterances and the model that has
-// not seen them.
+// One row group of the table: one speaker's utterances and the model that has not seen them.
 struct Set {
   std::string name;
   std::string pool;  // sets of one pool are pooled (z-scored per set) into one
                      // row per method
   std::vector<Utterance> utterances;
-  const UnitModel *model = nullptr;
+  const UnitModel* model = nullptr;
 };
 
-Utterance make_utterance(const std::filesystem::path &grid, TrainingUtterance data, const SpeakerModel &normalisation) {
+Utterance make_utterance(const std::filesystem::path& grid, TrainingUtterance data, const SpeakerModel& normalisation) {
   Utterance u;
   u.measured = normalise(data.lips, normalisation);
   double first = 1e9, last = -1e9;
-  for (const TimedWord &w : read_grid_alignment(grid, {data.speaker, data.id, ""}))
+  for (const TimedWord& w : read_grid_alignment(grid, {data.speaker, data.id, ""}))
     if (!w.phones.empty()) first = std::min(first, w.start), last = std::max(last, w.end);
   u.speech_begin = first - kSpeechMarginSeconds, u.speech_end = last + kSpeechMarginSeconds;
   u.data = std::move(data);
   return u;
 }
 
-// What a method produces for one utterance: the trajectory and the lips its
-// weights show, as functions of time.
+// What a method produces for one utterance: the trajectory and the lips its weights show, as functions of time.
 struct Estimate {
   std::function<LipSample(double)> trajectory;
   std::function<LipSample(double)> shown;
@@ -154,7 +139,7 @@ struct Estimate {
 
 struct Method {
   std::string name;
-  std::function<Estimate(const Timeline &, const UnitModel &)> run;  // the set's model
+  std::function<Estimate(const Timeline&, const UnitModel&)> run;  // the set's model
 };
 
 class Pearson {
@@ -172,8 +157,7 @@ class Pearson {
   double n_ = 0, sx_ = 0, sy_ = 0, sxx_ = 0, syy_ = 0, sxy_ = 0, se_ = 0;
 };
 
-// Paired samples of one set and method: estimate and measurement, [trajectory,
-// shown], per frame selection.
+// Paired samples of one set and method: estimate and measurement, [trajectory, shown], per frame selection.
 struct Samples {
   std::vector<double> height[2], width[2], true_height, true_width;
   void add(const LipSample est[2], LipSample truth) {
@@ -187,10 +171,10 @@ struct Scores {
   size_t bilabials = 0, rig_closed = 0;
 };
 
-bool is_bilabial(const Timeline &t, size_t i) { return lip_group(t, i) == "bilabial"; }
+bool is_bilabial(const Timeline& t, size_t i) { return lip_group(t, i) == "bilabial"; }
 
-void score(const Utterance &u, const Estimate &e, Scores &s) {
-  const Timeline &t = u.data.timeline;
+void score(const Utterance& u, const Estimate& e, Scores& s) {
+  const Timeline& t = u.data.timeline;
   const double begin = t.segments.front().start, end = t.segments.back().end;
   for (size_t k = 0; k < u.measured.times.size(); ++k) {
     const double time = u.measured.times[k];
@@ -210,13 +194,13 @@ void score(const Utterance &u, const Estimate &e, Scores &s) {
   }
 }
 
-double pearson(const std::vector<double> &x, const std::vector<double> &y) {
+double pearson(const std::vector<double>& x, const std::vector<double>& y) {
   Pearson p;
   for (size_t i = 0; i < x.size(); ++i) p.add(x[i], y[i]);
   return p.r();
 }
 
-std::vector<double> z_scored(const std::vector<double> &v) {
+std::vector<double> z_scored(const std::vector<double>& v) {
   double mean = 0, square = 0;
   for (double x : v) mean += x / static_cast<double>(v.size());
   for (double x : v) square += (x - mean) * (x - mean) / static_cast<double>(v.size());
@@ -227,27 +211,26 @@ std::vector<double> z_scored(const std::vector<double> &v) {
 }
 
 // Each set's samples z-scored on their own, then concatenated.
-Samples pooled(const std::vector<const Samples *> &parts) {
+Samples pooled(const std::vector<const Samples*>& parts) {
   Samples out;
-  auto append = [](std::vector<double> &to, const std::vector<double> &from) {
+  auto append = [](std::vector<double>& to, const std::vector<double>& from) {
     const std::vector<double> z = z_scored(from);
     to.insert(to.end(), z.begin(), z.end());
   };
-  for (const Samples *s : parts) {
+  for (const Samples* s : parts) {
     for (int m = 0; m < 2; ++m) append(out.height[m], s->height[m]), append(out.width[m], s->width[m]);
     append(out.true_height, s->true_height), append(out.true_width, s->true_width);
   }
   return out;
 }
 
-// Baseline: each vowel holds its target over its segment, with linear ramps
-// between (as MMDAgent-EX lip keys): through consonants from one vowel to the
-// next, to neutral within a pause.
-Estimate hold_and_ramp(const Timeline &timeline, const UnitModel &model) {
+// Baseline: each vowel holds its target over its segment, with linear ramps between (as MMDAgent-EX lip keys):
+// through consonants from one vowel to the next, to neutral within a pause.
+Estimate hold_and_ramp(const Timeline& timeline, const UnitModel& model) {
   std::map<std::string, LipSample> shape;
-  for (const TargetShape &t : model.targets) shape[t.name] = {t.shape.width, t.shape.height};
+  for (const TargetShape& t : model.targets) shape[t.name] = {t.shape.width, t.shape.height};
   std::vector<std::pair<double, LipSample>> keys;
-  for (const BlendSegment &s : blend_segments(timeline, model)) {
+  for (const BlendSegment& s : blend_segments(timeline, model)) {
     if (auto it = shape.find(s.group); it != shape.end()) {
       keys.push_back({s.start, it->second}), keys.push_back({s.end, it->second});
     } else if (s.group == kPause) {
@@ -258,7 +241,7 @@ Estimate hold_and_ramp(const Timeline &timeline, const UnitModel &model) {
   auto at = [keys](double t) -> LipSample {
     if (t <= keys.front().first) return keys.front().second;
     if (t >= keys.back().first) return keys.back().second;
-    auto next = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const auto &k) { return v < k.first; });
+    auto next = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const auto& k) { return v < k.first; });
     auto prev = next - 1;
     const double span = next->first - prev->first, u = span > 0 ? (t - prev->first) / span : 1;
     return {prev->second.width + u * (next->second.width - prev->second.width),
@@ -267,24 +250,23 @@ Estimate hold_and_ramp(const Timeline &timeline, const UnitModel &model) {
   return {at, at};
 }
 
-// Baseline: Gaussian interpolation of the vowel targets from timing alone (as
-// Yano et al. 2007): one Gaussian per vowel segment at its centre, sigma half
-// its length, weights summed and clamped to [0, 1].
-Estimate gaussian_interpolation(const Timeline &timeline, const UnitModel &model) {
+// Baseline: Gaussian interpolation of the vowel targets from timing alone (as Yano et al. 2007): one Gaussian per
+// vowel segment at its centre, sigma half its length, weights summed and clamped to [0, 1].
+Estimate gaussian_interpolation(const Timeline& timeline, const UnitModel& model) {
   std::map<std::string, size_t> index;
   std::vector<LipSample> shapes;
-  for (const TargetShape &t : model.targets) index[t.name] = shapes.size(), shapes.push_back({t.shape.width, t.shape.height});
+  for (const TargetShape& t : model.targets) index[t.name] = shapes.size(), shapes.push_back({t.shape.width, t.shape.height});
   struct Bump {
     size_t target;
     double centre, sigma;
   };
   std::vector<Bump> bumps;
-  for (const BlendSegment &s : blend_segments(timeline, model))
+  for (const BlendSegment& s : blend_segments(timeline, model))
     if (auto it = index.find(s.group); it != index.end())
       bumps.push_back({it->second, (s.start + s.end) / 2, std::max(0.03, (s.end - s.start) / 2)});
   auto at = [bumps, shapes](double t) -> LipSample {
     std::vector<double> w(shapes.size(), 0);
-    for (const Bump &b : bumps) w[b.target] += std::exp(-0.5 * std::pow((t - b.centre) / b.sigma, 2));
+    for (const Bump& b : bumps) w[b.target] += std::exp(-0.5 * std::pow((t - b.centre) / b.sigma, 2));
     LipSample x;
     for (size_t n = 0; n < shapes.size(); ++n) {
       const double v = std::min(w[n], 1.0);
@@ -295,7 +277,7 @@ Estimate gaussian_interpolation(const Timeline &timeline, const UnitModel &model
   return {at, at};
 }
 
-Estimate from_synthesis(const Timeline &timeline, const UnitModel &model, const SynthesisOptions &options) {
+Estimate from_synthesis(const Timeline& timeline, const UnitModel& model, const SynthesisOptions& options) {
   SynthesisResult r = synthesize(timeline, model, options);
   auto trajectory = std::make_shared<LipTrajectory>(std::move(r.motion.trajectory));
   auto shown = std::make_shared<LipTrajectory>(std::move(r.reproduction));
@@ -309,10 +291,9 @@ std::string fixed(double v, int digits) {
   return buffer;
 }
 
-// The utterance with its timeline forced-aligned from its audio by a fresh
-// Aligner (as align_grid_corpus does), or read from the cache folder if it
-// holds it (and written there if not).
-TrainingUtterance load_aligned(const std::filesystem::path &grid, const GridUtteranceId &id, const std::filesystem::path &cache) {
+// The utterance with its timeline forced-aligned from its audio by a fresh Aligner (as align_grid_corpus does), or
+// read from the cache folder if it holds it (and written there if not).
+TrainingUtterance load_aligned(const std::filesystem::path& grid, const GridUtteranceId& id, const std::filesystem::path& cache) {
   const std::filesystem::path cached = cache.empty() ? cache : cache / (id.speaker + "_" + id.id + ".json");
   if (!cache.empty() && std::filesystem::exists(cached)) {
     TrainingUtterance u = load_grid_utterance(grid, id);  // lips (and word timings, replaced here)
@@ -325,8 +306,8 @@ TrainingUtterance load_aligned(const std::filesystem::path &grid, const GridUtte
   return u;
 }
 
-std::vector<TrainingUtterance> load_all(const std::filesystem::path &grid, const std::vector<GridUtteranceId> &ids,
-                                        const std::filesystem::path &cache, const char *what) {
+std::vector<TrainingUtterance> load_all(const std::filesystem::path& grid, const std::vector<GridUtteranceId>& ids,
+                                        const std::filesystem::path& cache, const char* what) {
   std::vector<TrainingUtterance> out;
   for (size_t i = 0; i < ids.size(); ++i) {
     out.push_back(load_aligned(grid, ids[i], cache));
@@ -336,19 +317,18 @@ std::vector<TrainingUtterance> load_all(const std::filesystem::path &grid, const
   return out;
 }
 
-// The utterances of one speaker folder that kept their video: lips captured
-// from the video, timeline forced-aligned from the video's audio and the words
-// of the GRID alignment (as `vocalip capture`).
-std::vector<TrainingUtterance> load_captured_speaker(const std::filesystem::path &speaker_dir) {
+// The utterances of one speaker folder that kept their video: lips captured from the video, timeline forced-aligned
+// from the video's audio and the words of the GRID alignment (as `vocalip capture`).
+std::vector<TrainingUtterance> load_captured_speaker(const std::filesystem::path& speaker_dir) {
   std::vector<std::filesystem::path> videos;
-  for (const auto &entry : std::filesystem::directory_iterator(speaker_dir / "video"))
+  for (const auto& entry : std::filesystem::directory_iterator(speaker_dir / "video"))
     if (entry.path().extension() == ".mpg") videos.push_back(entry.path());
   std::sort(videos.begin(), videos.end());
   std::vector<TrainingUtterance> out;
-  for (const std::filesystem::path &video : videos) {
+  for (const std::filesystem::path& video : videos) {
     const std::string id = video.stem().string();
     std::string words;
-    for (const TimedWord &w : read_grid_alignment(speaker_dir.parent_path(), {speaker_dir.filename().string(), id, ""}))
+    for (const TimedWord& w : read_grid_alignment(speaker_dir.parent_path(), {speaker_dir.filename().string(), id, ""}))
       if (!w.phones.empty()) words += (words.empty() ? "" : " ") + w.text;
     TrainingUtterance u;
     u.speaker = speaker_dir.filename().string();
@@ -365,19 +345,19 @@ std::vector<TrainingUtterance> load_captured_speaker(const std::filesystem::path
 }
 
 // --set NAME=VALUE: one option of "this method" and its ablations, or of
-// training (speaker_balance, max_instances_per_key) or adaptation
-// (target_prior_peaks, base_instances_kept).
-void set_option(SynthesisOptions &o, TrainingOptions &training, AdaptationOptions &adaptation, const std::string &assignment) {
+// training (speaker_balance, max_instances_per_key) or adaptation (target_prior_peaks, base_instances_kept).
+void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, const std::string& assignment) {
   const size_t equals = assignment.find('=');
   if (equals == std::string::npos) throw Error("--set wants NAME=VALUE, not '" + assignment + "'");
   const std::string name = assignment.substr(0, equals);
   const double value = std::stod(assignment.substr(equals + 1));
-  const std::map<std::string, double *> options = {
+  const std::map<std::string, double*> options = {
       {"scale_prior", &o.motion.scale_prior},
       {"gradient_time_scale", &o.motion.gradient_time_scale},
       {"max_stretch", &o.motion.max_stretch},
       {"phone_mismatch_cost", &o.motion.phone_mismatch_cost},
       {"duration_mismatch_cost", &o.motion.duration_mismatch_cost},
+      {"typicality_cost", &o.motion.typicality_cost},
       {"min_overlap", &o.motion.min_overlap},
       {"relax_seconds", &o.motion.relax_seconds},
       {"closed_height", &o.motion.closed_height},
@@ -410,9 +390,9 @@ void set_option(SynthesisOptions &o, TrainingOptions &training, AdaptationOption
     throw Error("--set: unknown option '" + name + "'");
 }
 
-void print_row(const std::string &set, const std::string &method, const Samples &speech, const Samples &clip, double closure) {
+void print_row(const std::string& set, const std::string& method, const Samples& speech, const Samples& clip, double closure) {
   std::printf("| %s | %s", set.c_str(), method.c_str());
-  for (const Samples *s : {&speech, &clip})
+  for (const Samples* s : {&speech, &clip})
     std::printf(" | %s | %s | %s | %s", fixed(pearson(s->height[0], s->true_height), 3).c_str(),
                 fixed(pearson(s->height[1], s->true_height), 3).c_str(), fixed(pearson(s->width[0], s->true_width), 3).c_str(),
                 fixed(pearson(s->width[1], s->true_width), 3).c_str());
@@ -421,7 +401,7 @@ void print_row(const std::string &set, const std::string &method, const Samples 
 
 // Half of a speaker's utterances by position: 0 the even ones, 1 the odd ones.
 template <typename T>
-std::vector<T> half(const std::vector<T> &all, int which) {
+std::vector<T> half(const std::vector<T>& all, int which) {
   std::vector<T> out;
   for (size_t i = 0; i < all.size(); ++i)
     if (static_cast<int>(i % 2) == which) out.push_back(all[i]);
@@ -430,7 +410,7 @@ std::vector<T> half(const std::vector<T> &all, int which) {
 
 }  // namespace
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache, evaluation, adaptation_dir,
                         compare_model;
   std::vector<std::string> settings;
@@ -468,20 +448,20 @@ int main(int argc, char **argv) {
     ours.fps = kEvaluationFps;
     TrainingOptions training_options;
     AdaptationOptions adaptation_options;
-    for (const std::string &setting : settings) set_option(ours, training_options, adaptation_options, setting);
+    for (const std::string& setting : settings) set_option(ours, training_options, adaptation_options, setting);
     adaptation_options.training = training_options;
 
     const auto training_ids = grid_utterances(grid, GridSplit::Training);
     const std::vector<TrainingUtterance> training = load_all(grid, training_ids, cache, "training split");
-    auto without = [&](const std::string &speaker) {
+    auto without = [&](const std::string& speaker) {
       std::vector<TrainingUtterance> out;
-      for (const TrainingUtterance &u : training)
+      for (const TrainingUtterance& u : training)
         if (u.speaker != speaker) out.push_back(u);
       return out;
     };
-    auto only = [&](const std::string &speaker) {
+    auto only = [&](const std::string& speaker) {
       std::vector<TrainingUtterance> out;
-      for (const TrainingUtterance &u : training)
+      for (const TrainingUtterance& u : training)
         if (u.speaker == speaker) out.push_back(u);
       return out;
     };
@@ -491,7 +471,7 @@ int main(int argc, char **argv) {
     bool same = false;
     try {
       same = serialize_model(model) == serialize_model(default_model());
-    } catch (const Error &) {
+    } catch (const Error&) {
     }
     const UnitModel one_speaker = train_model(only(kGridMainSpeaker), training_options);
     std::optional<UnitModel> compared;
@@ -499,35 +479,34 @@ int main(int argc, char **argv) {
 
     std::vector<Set> sets;
     std::map<std::string, std::unique_ptr<UnitModel>> fold_models;
-    const SpeakerModel *main_speaker = nullptr;
-    for (const SpeakerModel &s : model.speakers)
+    const SpeakerModel* main_speaker = nullptr;
+    for (const SpeakerModel& s : model.speakers)
       if (s.name == kGridMainSpeaker) main_speaker = &s;
     {
       const auto ids = grid_utterances(grid, GridSplit::ValidationSentences);
       Set set{std::string(kGridMainSpeaker) + " held-out sentences", "validation", {}, &model};
-      for (TrainingUtterance &u : load_all(grid, ids, cache, "held-out s1 sentences"))
+      for (TrainingUtterance& u : load_all(grid, ids, cache, "held-out s1 sentences"))
         set.utterances.push_back(make_utterance(grid, std::move(u), *main_speaker));
       sets.push_back(std::move(set));
     }
-    for (const std::string &speaker : grid_fold_speakers(grid)) {
+    for (const std::string& speaker : grid_fold_speakers(grid)) {
       fold_models[speaker] = std::make_unique<UnitModel>(train_model(without(speaker), training_options));
       std::vector<TrainingUtterance> own = only(speaker);
       const SpeakerModel normalisation = own_normalisation(speaker, own);
       Set set{speaker + " (left out)", "validation", {}, fold_models[speaker].get()};
-      for (TrainingUtterance &u : own) set.utterances.push_back(make_utterance(grid, std::move(u), normalisation));
+      for (TrainingUtterance& u : own) set.utterances.push_back(make_utterance(grid, std::move(u), normalisation));
       sets.push_back(std::move(set));
     }
 
-    // Adaptation: the default model adapted to half of a person's captured
-    // videos, scored on the other half.
+    // Adaptation: the default model adapted to half of a person's captured videos, scored on the other half.
     std::vector<std::unique_ptr<UnitModel>> adapted_models;
     if (!adaptation_dir.empty()) {
-      for (const auto &entry : std::filesystem::directory_iterator(adaptation_dir)) {
+      for (const auto& entry : std::filesystem::directory_iterator(adaptation_dir)) {
         if (!std::filesystem::is_directory(entry.path() / "video")) continue;
         const std::string speaker = entry.path().filename().string();
         const std::vector<TrainingUtterance> captured = load_captured_speaker(entry.path());
         std::vector<TrainingUtterance> reference;  // the folder's own lips, on the captured timelines
-        for (const TrainingUtterance &u : captured) {
+        for (const TrainingUtterance& u : captured) {
           TrainingUtterance r = u;
           r.lips = read_lip_track(entry.path() / "lips" / (u.id + ".csv"));
           reference.push_back(std::move(r));
@@ -541,7 +520,7 @@ int main(int argc, char **argv) {
           adapted_models.push_back(std::make_unique<UnitModel>(train_model(adapt_from, training_options)));
           Set alone{name + " (model of that half alone)", "adaptation: model of the half alone", {}, adapted_models.back().get()};
           Set base{name + " (default model)", "adaptation: default model", {}, &model};
-          for (const TrainingUtterance &u : tested) {
+          for (const TrainingUtterance& u : tested) {
             set.utterances.push_back(make_utterance(adaptation_dir, u, normalisation));
             alone.utterances.push_back(set.utterances.back());
             base.utterances.push_back(set.utterances.back());
@@ -552,16 +531,16 @@ int main(int argc, char **argv) {
     }
     if (!evaluation.empty()) {
       std::vector<std::filesystem::path> speakers;
-      for (const auto &entry : std::filesystem::directory_iterator(evaluation))
+      for (const auto& entry : std::filesystem::directory_iterator(evaluation))
         if (std::filesystem::is_directory(entry.path() / "video")) speakers.push_back(entry.path());
       std::sort(speakers.begin(), speakers.end());
-      for (const std::filesystem::path &dir : speakers) {
+      for (const std::filesystem::path& dir : speakers) {
         std::vector<TrainingUtterance> utterances = load_captured_speaker(dir);
         const std::string speaker = dir.filename().string();
         const bool seen = speaker == kGridMainSpeaker;
         const SpeakerModel normalisation = seen ? *main_speaker : own_normalisation(speaker, utterances);
         Set set{"grid-eval " + speaker + (seen ? " (held-back sentences)" : " (unseen speaker)"), "grid-eval", {}, &model};
-        for (TrainingUtterance &u : utterances) set.utterances.push_back(make_utterance(evaluation, std::move(u), normalisation));
+        for (TrainingUtterance& u : utterances) set.utterances.push_back(make_utterance(evaluation, std::move(u), normalisation));
         sets.push_back(std::move(set));
       }
     }
@@ -572,23 +551,23 @@ int main(int argc, char **argv) {
     first_instance.motion.selection = UnitSelection::FirstInstance;
     no_enforcement.motion.enforce_bilabial_closure = false, no_enforcement.blend.close_bilabials = false;
     std::vector<Method> methods = {
-        {"this method", [&](const Timeline &t, const UnitModel &m) { return from_synthesis(t, m, ours); }},
-        {"one-speaker model (s1)", [&](const Timeline &t, const UnitModel &) { return from_synthesis(t, one_speaker, ours); }},
-        {"baseline: hold targets, linear ramps", [&](const Timeline &t, const UnitModel &m) { return hold_and_ramp(t, m); }},
-        {"baseline: Gaussian interpolation", [&](const Timeline &t, const UnitModel &m) { return gaussian_interpolation(t, m); }},
+        {"this method", [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, ours); }},
+        {"one-speaker model (s1)", [&](const Timeline& t, const UnitModel&) { return from_synthesis(t, one_speaker, ours); }},
+        {"baseline: hold targets, linear ramps", [&](const Timeline& t, const UnitModel& m) { return hold_and_ramp(t, m); }},
+        {"baseline: Gaussian interpolation", [&](const Timeline& t, const UnitModel& m) { return gaussian_interpolation(t, m); }},
         {"ablation: no unit selection",
-         [&](const Timeline &t, const UnitModel &m) { return from_synthesis(t, m, first_instance); }},
+         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, first_instance); }},
         {"ablation: gradient descent",
-         [&](const Timeline &t, const UnitModel &m) { return from_synthesis(t, m, gradient_descent); }},
+         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, gradient_descent); }},
         {"ablation: no closure enforcement",
-         [&](const Timeline &t, const UnitModel &m) { return from_synthesis(t, m, no_enforcement); }},
+         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, no_enforcement); }},
         {"ablation: Gaussians in vowels only",
-         [&](const Timeline &t, const UnitModel &m) { return from_synthesis(t, m, vowels_only); }},
+         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, vowels_only); }},
     };
     if (compared)
       methods.insert(methods.begin() + 2,
                      Method{"model " + compare_model.filename().string(),
-                            [&](const Timeline &t, const UnitModel &) { return from_synthesis(t, *compared, ours); }});
+                            [&](const Timeline& t, const UnitModel&) { return from_synthesis(t, *compared, ours); }});
 
     std::printf(
         "Synthesis accuracy on GRID, forced-aligned timelines; "
@@ -607,17 +586,17 @@ int main(int argc, char **argv) {
         "| r height shown | r width traj | r width shown | closure on "
         "a rig |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
-    std::map<std::string, std::map<std::string, std::vector<const Samples *>>> pools;  // pool -> method -> parts
+    std::map<std::string, std::map<std::string, std::vector<const Samples*>>> pools;  // pool -> method -> parts
     std::vector<std::string> pool_order;
     std::vector<std::unique_ptr<Scores>> kept;
-    for (const Set &set : sets) {
+    for (const Set& set : sets) {
       if (!pools.count(set.pool)) pool_order.push_back(set.pool);
-      for (const Method &method : methods) {
+      for (const Method& method : methods) {
         if (set.pool.rfind("adaptation", 0) == 0 && method.name != "this method") continue;
         auto s = std::make_unique<Scores>();
         try {
-          for (const Utterance &u : set.utterances) score(u, method.run(u.data.timeline, *set.model), *s);
-        } catch (const Error &e) {  // a model of little data may lack a vowel: a
+          for (const Utterance& u : set.utterances) score(u, method.run(u.data.timeline, *set.model), *s);
+        } catch (const Error& e) {  // a model of little data may lack a vowel: a
                                     // row of its own, not the end of the run
           std::printf("| %s | %s | cannot synthesise: %s |\n", set.name.c_str(), method.name.c_str(), e.what());
           continue;
@@ -629,17 +608,17 @@ int main(int argc, char **argv) {
         kept.push_back(std::move(s));
       }
     }
-    for (const std::string &pool : pool_order)
-      for (const Method &method : methods) {
+    for (const std::string& pool : pool_order)
+      for (const Method& method : methods) {
         if (!pools[pool].count(method.name)) continue;
         print_row("pooled: " + pool, method.name, pooled(pools[pool][method.name]), pooled(pools[pool][method.name + " clip"]),
                   std::nan(""));
       }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
     std::printf("\n");
-    for (const Set &set : sets) std::printf("%s: %zu utterances; ", set.name.c_str(), set.utterances.size());
+    for (const Set& set : sets) std::printf("%s: %zu utterances; ", set.name.c_str(), set.utterances.size());
     std::printf("whole run %.1f s\n", seconds);
-  } catch (const Error &e) {
+  } catch (const Error& e) {
     std::cerr << "synthesis_accuracy: " << e.what() << "\n";
     return 1;
   }

@@ -50,6 +50,37 @@ double target_cost(const Unit& unit, const VocalicSpan& span, const LipMotionOpt
   return cost;
 }
 
+// Per candidate, the mean squared distance (over every sample of the three parts) of its trajectory from the
+// candidates' per-sample median: how atypical it is of its key. The median, because the representatives
+// include the key's unusual instances on purpose (training picks them to cover the pool).
+std::vector<double> atypicality(const UnitModel& model, const std::vector<uint32_t>& candidates) {
+  std::vector<double> out(candidates.size(), 0);
+  if (candidates.size() < 3) return out;
+  size_t samples = 0;
+  std::vector<double> widths, heights;
+  for (int part = 0; part < 3; ++part)
+    for (size_t k = 0; k < model.samples_per_part[part]; ++k) {
+      widths.clear(), heights.clear();
+      for (uint32_t u : candidates) {
+        const LipPoint& p = model.units[u].parts[part][k];
+        widths.push_back(p.width), heights.push_back(p.height);
+      }
+      const auto middle = widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2);
+      std::nth_element(widths.begin(), middle, widths.end());
+      const double median_width = *middle;
+      const auto middle_h = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);
+      std::nth_element(heights.begin(), middle_h, heights.end());
+      const double median_height = *middle_h;
+      for (size_t c = 0; c < candidates.size(); ++c) {
+        const LipPoint& p = model.units[candidates[c]].parts[part][k];
+        out[c] += std::pow(p.width - median_width, 2) + std::pow(p.height - median_height, 2);
+      }
+      ++samples;
+    }
+  for (double& v : out) v /= static_cast<double>(samples);
+  return out;
+}
+
 // Normalised time in [0, 1] of part `part` at offset u from its start, when the source part lasted `source`
 // seconds and the new one lasts `target` seconds (see LipMotionOptions::max_stretch).
 double part_time(int part, double u, double source, double target, double max_stretch) {
@@ -318,6 +349,10 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     for (const Overlap* o : {i > 0 ? &overlaps[i - 1] : nullptr, i + 1 < n ? &overlaps[i] : nullptr})
       if (o && o->joined) lo = std::min(lo, o->lo), hi = std::max(hi, o->hi);
     for (uint32_t u : candidates[i]) target_costs[i].push_back(target_cost(model.units.at(u), span, options));
+    if (options.typicality_cost > 0) {
+      const std::vector<double> distance = atypicality(model, candidates[i]);
+      for (size_t c = 0; c < distance.size(); ++c) target_costs[i][c] += options.typicality_cost * distance[c];
+    }
     warp_range[i] = {grid_floor(lo) - 1, grid_ceil(hi) + 1};
     current.clear();
     for (uint32_t u : candidates[i])

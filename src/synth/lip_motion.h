@@ -46,6 +46,11 @@ struct LipMotionOptions {
   // target (AE for AA, the first half of AY for AA) or one warped far from its own timing fits worse.
   double phone_mismatch_cost = 0.01;     // per unit whose source phone (or diphthong half) differs
   double duration_mismatch_cost = 0.02;  // times sum over parts of log(new / source duration)^2
+  // Times the instance's mean squared distance from its key's median trajectory (model units^2): prefers the
+  // instances typical of the key, whichever speaker they come from, over its unusual ones. Leave-one-speaker-
+  // out validation, pooled speech-frame height r of the trajectory: 0 -> 0.672, 0.05 -> 0.694, 0.1 -> 0.701,
+  // 0.2 -> 0.693, 0.4 -> 0.692, 1 -> 0.690.
+  double typicality_cost = 0.1;
   // s: neighbours closer than this still cross-fade over at least this long. It also bridges the short
   // pauses (30-60 ms) the aligner puts between words spoken in one breath: the mouth does not relax there.
   double min_overlap = 0.1;

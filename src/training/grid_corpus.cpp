@@ -13,7 +13,7 @@
 namespace vocalip {
 namespace {
 
-std::string read_text(const std::filesystem::path &path, std::string_view what) {
+std::string read_text(const std::filesystem::path& path, std::string_view what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read " + std::string(what) + " '" + path.string() + "'");
   std::stringstream buffer;
@@ -21,11 +21,10 @@ std::string read_text(const std::filesystem::path &path, std::string_view what) 
   return buffer.str();
 }
 
-// GRID's only "a" is the letter (the grammar has no article); the dictionary's
-// first reading is the article.
+// GRID's only "a" is the letter (the grammar has no article); the dictionary's first reading is the article.
 const std::map<std::string, std::vector<std::string>, std::less<>> kGridPronunciations = {{"a", {"EY"}}};
 
-std::vector<std::string> pronounce(const std::string &word) {
+std::vector<std::string> pronounce(const std::string& word) {
   if (auto it = kGridPronunciations.find(word); it != kGridPronunciations.end()) return it->second;
   static const EnglishFrontEnd front_end;
   Transcript transcript = front_end.read(word);
@@ -34,25 +33,25 @@ std::vector<std::string> pronounce(const std::string &word) {
 }
 
 // Every manifest row by speaker, each speaker's ids sorted.
-std::map<std::string, std::vector<GridUtteranceId>> manifest_by_speaker(const std::filesystem::path &grid_dir) {
+std::map<std::string, std::vector<GridUtteranceId>> manifest_by_speaker(const std::filesystem::path& grid_dir) {
   const std::filesystem::path manifest = grid_dir / "manifest.tsv";
   std::map<std::string, std::vector<GridUtteranceId>> by_speaker;
-  for (const TsvRow &row : parse_tsv(read_text(manifest, "GRID manifest"))) {
+  for (const TsvRow& row : parse_tsv(read_text(manifest, "GRID manifest"))) {
     if (row.fields.size() < 3)
       throw Error(manifest.string() + " line " + std::to_string(row.line) + ": expected speaker, id, transcript");
     if (row.fields[0] == "speaker") continue;  // header
     by_speaker[row.fields[0]].push_back({row.fields[0], row.fields[1], row.fields[2]});
   }
-  for (auto &[speaker, ids] : by_speaker)
-    std::sort(ids.begin(), ids.end(), [](const auto &a, const auto &b) { return a.id < b.id; });
+  for (auto& [speaker, ids] : by_speaker)
+    std::sort(ids.begin(), ids.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
   return by_speaker;
 }
 
 }  // namespace
 
-std::vector<GridUtteranceId> grid_utterances(const std::filesystem::path &grid_dir, GridSplit split) {
+std::vector<GridUtteranceId> grid_utterances(const std::filesystem::path& grid_dir, GridSplit split) {
   std::vector<GridUtteranceId> out;
-  for (const auto &[speaker, ids] : manifest_by_speaker(grid_dir))
+  for (const auto& [speaker, ids] : manifest_by_speaker(grid_dir))
     for (size_t i = 0; i < ids.size(); ++i) {
       const bool held_out = speaker == kGridMainSpeaker && i % kGridHeldOutEvery == kGridHeldOutEvery - 1;
       if (held_out == (split == GridSplit::ValidationSentences)) out.push_back(ids[i]);
@@ -60,20 +59,20 @@ std::vector<GridUtteranceId> grid_utterances(const std::filesystem::path &grid_d
   return out;
 }
 
-std::vector<std::string> grid_fold_speakers(const std::filesystem::path &grid_dir) {
+std::vector<std::string> grid_fold_speakers(const std::filesystem::path& grid_dir) {
   std::vector<std::string> out;
-  for (const auto &[speaker, ids] : manifest_by_speaker(grid_dir))
+  for (const auto& [speaker, ids] : manifest_by_speaker(grid_dir))
     if (speaker != kGridMainSpeaker) out.push_back(speaker);
   return out;
 }
 
-std::vector<GridUtteranceId> grid_training_without(const std::filesystem::path &grid_dir, const std::string &speaker) {
+std::vector<GridUtteranceId> grid_training_without(const std::filesystem::path& grid_dir, const std::string& speaker) {
   std::vector<GridUtteranceId> out = grid_utterances(grid_dir, GridSplit::Training);
-  std::erase_if(out, [&](const GridUtteranceId &u) { return u.speaker == speaker; });
+  std::erase_if(out, [&](const GridUtteranceId& u) { return u.speaker == speaker; });
   return out;
 }
 
-std::vector<GridUtteranceId> grid_speaker_utterances(const std::filesystem::path &grid_dir, const std::string &speaker) {
+std::vector<GridUtteranceId> grid_speaker_utterances(const std::filesystem::path& grid_dir, const std::string& speaker) {
   auto by_speaker = manifest_by_speaker(grid_dir);
   auto it = by_speaker.find(speaker);
   if (it == by_speaker.end()) throw Error("GRID manifest: no speaker '" + speaker + "'");
@@ -89,7 +88,7 @@ std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_v
     ++line_number;
     auto fields = split_words(line);
     if (fields.empty()) continue;
-    auto fail = [&](const std::string &what) {
+    auto fail = [&](const std::string& what) {
       throw Error(std::string(source_name) + " line " + std::to_string(line_number) + ": " + what);
     };
     if (fields.size() != 3) fail("expected 'start end word'");
@@ -99,7 +98,7 @@ std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_v
       word.start = std::stod(fields[0], &used_start) / kUnitsPerSecond;
       word.end = std::stod(fields[1], &used_end) / kUnitsPerSecond;
       if (used_start != fields[0].size() || used_end != fields[1].size()) fail("times must be numbers");
-    } catch (const std::logic_error &) {
+    } catch (const std::logic_error&) {
       fail("times must be numbers");
     }
     word.text = fields[2];
@@ -113,7 +112,7 @@ std::vector<TimedWord> parse_grid_alignment(std::string_view text, std::string_v
   return words;
 }
 
-std::vector<TimedWord> read_grid_alignment(const std::filesystem::path &grid_dir, const GridUtteranceId &utterance) {
+std::vector<TimedWord> read_grid_alignment(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance) {
   const std::filesystem::path path = grid_dir / utterance.speaker / "align" / (utterance.id + ".align");
   return parse_grid_alignment(read_text(path, "GRID alignment"), path.string());
 }
@@ -121,7 +120,7 @@ std::vector<TimedWord> read_grid_alignment(const std::filesystem::path &grid_dir
 Transcript grid_transcript(std::string_view text) {
   Transcript transcript;
   transcript.language = Language::English;
-  for (const std::string &word : split_words(text)) {
+  for (const std::string& word : split_words(text)) {
     std::vector<std::string> phones = pronounce(word);
     if (phones.empty())
       throw Error("GRID transcript '" + std::string(text) + "': word '" + word + "' does not read as one English word");
@@ -131,7 +130,7 @@ Transcript grid_transcript(std::string_view text) {
   return transcript;
 }
 
-TrainingUtterance load_grid_utterance(const std::filesystem::path &grid_dir, const GridUtteranceId &utterance, Aligner *aligner) {
+TrainingUtterance load_grid_utterance(const std::filesystem::path& grid_dir, const GridUtteranceId& utterance, Aligner* aligner) {
   const std::filesystem::path speaker_dir = grid_dir / utterance.speaker;
   TrainingUtterance out;
   out.speaker = utterance.speaker;
@@ -144,22 +143,21 @@ TrainingUtterance load_grid_utterance(const std::filesystem::path &grid_dir, con
   try {
     out.timeline =
         aligner->align(load_audio(speaker_dir / "audio" / (utterance.id + ".flac")), grid_transcript(utterance.transcript));
-  } catch (const Error &e) {
+  } catch (const Error& e) {
     throw Error("GRID " + utterance.speaker + "/" + utterance.id + ": " + e.what());
   }
   return out;
 }
 
-std::vector<double> word_boundary_differences(const Timeline &aligned, const std::vector<TimedWord> &reference) {
-  std::vector<const PhoneSegment *> phones;
-  for (const PhoneSegment &s : aligned.segments)
+std::vector<double> word_boundary_differences(const Timeline& aligned, const std::vector<TimedWord>& reference) {
+  std::vector<const PhoneSegment*> phones;
+  for (const PhoneSegment& s : aligned.segments)
     if (s.phone != kPause) phones.push_back(&s);
   std::vector<double> differences;
   size_t next = 0;
-  for (const TimedWord &word : reference) {
+  for (const TimedWord& word : reference) {
     if (word.phones.empty()) continue;
-    // Words are matched by their phones, not by name, so a word said twice in a
-    // row stays two words.
+    // Words are matched by their phones, not by name, so a word said twice in a row stays two words.
     for (size_t k = 0; k < word.phones.size(); ++k)
       if (next + k >= phones.size() || phones[next + k]->phone != word.phones[k])
         throw Error("the aligned timeline does not hold the phones of the word '" + word.text + "' where the reference has them");

@@ -10,8 +10,7 @@
 namespace vocalip {
 namespace {
 
-// A bilabial's closure may fall a video frame either side of the aligned phone
-// (25 fps video, 10 ms phones).
+// A bilabial's closure may fall a video frame either side of the aligned phone (25 fps video, 10 ms phones).
 constexpr double kClosureSlackSeconds = 0.04;
 
 struct Closure {
@@ -20,12 +19,12 @@ struct Closure {
 };
 
 // The most closed tracked frame within each bilabial of the timeline.
-void collect_closures(const std::vector<ScaledFrame> &frames, const Timeline &timeline, std::vector<Closure> &out) {
+void collect_closures(const std::vector<ScaledFrame>& frames, const Timeline& timeline, std::vector<Closure>& out) {
   for (size_t i = 0; i < timeline.segments.size(); ++i) {
     if (lip_group(timeline, i) != "bilabial") continue;
-    const PhoneSegment &s = timeline.segments[i];
-    const ScaledFrame *lowest = nullptr;
-    for (const ScaledFrame &f : frames)
+    const PhoneSegment& s = timeline.segments[i];
+    const ScaledFrame* lowest = nullptr;
+    for (const ScaledFrame& f : frames)
       if (f.valid && f.time >= s.start - kClosureSlackSeconds && f.time <= s.end + kClosureSlackSeconds &&
           (!lowest || f.height < lowest->height))
         lowest = &f;
@@ -33,11 +32,11 @@ void collect_closures(const std::vector<ScaledFrame> &frames, const Timeline &ti
   }
 }
 
-void collect_speech(const std::vector<ScaledFrame> &frames, const Timeline &timeline, std::vector<double> &widths,
-                    std::vector<double> &heights) {
+void collect_speech(const std::vector<ScaledFrame>& frames, const Timeline& timeline, std::vector<double>& widths,
+                    std::vector<double>& heights) {
   size_t seg = 0;
-  const auto &segs = timeline.segments;
-  for (const ScaledFrame &f : frames) {
+  const auto& segs = timeline.segments;
+  for (const ScaledFrame& f : frames) {
     if (!f.valid) continue;
     while (seg < segs.size() && segs[seg].end <= f.time) ++seg;
     if (seg == segs.size()) break;
@@ -49,10 +48,10 @@ void collect_speech(const std::vector<ScaledFrame> &frames, const Timeline &time
 
 }  // namespace
 
-std::vector<ScaledFrame> scaled_frames(const LipTrack &track) {
+std::vector<ScaledFrame> scaled_frames(const LipTrack& track) {
   std::vector<ScaledFrame> out;
   out.reserve(track.frames.size());
-  for (const LipFrame &f : track.frames) out.push_back({f.time, f.width / f.face_scale, f.inner_height / f.face_scale, f.valid});
+  for (const LipFrame& f : track.frames) out.push_back({f.time, f.width / f.face_scale, f.inner_height / f.face_scale, f.valid});
   return out;
 }
 
@@ -67,10 +66,10 @@ double quantile(std::vector<double> values, double q) {
 
 double median(std::vector<double> values) { return quantile(std::move(values), 0.5); }
 
-SpeakerModel speaker_normalisation(const std::string &name, const std::vector<SpeakerTake> &takes) {
+SpeakerModel speaker_normalisation(const std::string& name, const std::vector<SpeakerTake>& takes) {
   std::vector<Closure> closures;
   std::vector<double> speech_width, speech_height;
-  for (const SpeakerTake &take : takes) {
+  for (const SpeakerTake& take : takes) {
     collect_closures(*take.frames, *take.timeline, closures);
     collect_speech(*take.frames, *take.timeline, speech_width, speech_height);
   }
@@ -81,7 +80,7 @@ SpeakerModel speaker_normalisation(const std::string &name, const std::vector<Sp
   double w0 = 0, h0 = 0;
   if (closures.size() >= kMinClosures) {
     std::vector<double> widths, heights;
-    for (const Closure &c : closures) widths.push_back(c.width), heights.push_back(c.height);
+    for (const Closure& c : closures) widths.push_back(c.width), heights.push_back(c.height);
     w0 = median(widths), h0 = median(heights);
   } else {
     w0 = median(speech_width), h0 = quantile(speech_height, kClosedQuantile);

@@ -1,7 +1,6 @@
 #pragma once
-// Training of the vocalic-unit model from measured lips with phone timelines
-// (DESIGN.md, "Vocalic lip-motion units"). Deterministic: the same utterances
-// give the same model, whatever their order.
+// Training of the vocalic-unit model from measured lips with phone timelines (DESIGN.md, "Vocalic lip-motion units").
+// Deterministic: the same utterances give the same model, whatever their order.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -23,27 +22,22 @@ struct TrainingUtterance {
 struct TrainingOptions {
   int max_instances_per_key = 16;  // representatives kept per key
   std::array<uint16_t, 3> samples_per_part = {8, 12, 8};
-  // A unit whose features lie more than this many robust standard deviations
-  // (1.4826 MAD) from the median of its speaker's units of the same vowel
-  // target is dropped as a tracking or alignment outlier.
+  // A unit whose features lie more than this many robust standard deviations (1.4826 MAD) from the median of its
+  // speaker's units of the same vowel target is dropped as a tracking or alignment outlier.
   double outlier_sigmas = 5.0;
   // Phone parts with fewer peaks keep the phone set's default target.
   int min_peaks_to_decide_target = 10;
-  // How far speakers are balanced against each other in the target shapes and
-  // the choice of representatives: each unit weighs 1 / (its speaker's accepted
-  // units)^speaker_balance (0: every unit alike, so the speaker with most data
-  // weighs most; 1: every speaker alike). Chosen on the leave-one-speaker-out
-  // validation (bench/run_synthesis_accuracy.sh, pooled speech-frame height r
-  // of the trajectory): 0 -> 0.672, 0.25 -> 0.660, 0.5 -> 0.649, 1 -> 0.611.
-  // The small GRID speakers' lips are tracked less cleanly (lip/audio r
-  // 0.23-0.55 against 0.64 for s1), and weighting them up brings in their noise
-  // more than their manner.
+  // How far speakers are balanced against each other in the target shapes and the choice of representatives: each
+  // unit weighs 1 / (its speaker's accepted units)^speaker_balance (0: every unit alike, so the speaker with most
+  // data weighs most; 1: every speaker alike). Chosen on the leave-one-speaker-out validation
+  // (bench/run_synthesis_accuracy.sh, pooled speech-frame height r of the trajectory): 0 -> 0.672, 0.25 -> 0.660, 0.5
+  // -> 0.649, 1 -> 0.611. The small GRID speakers' lips are tracked less cleanly (lip/audio r 0.23-0.55 against 0.64
+  // for s1), and weighting them up brings in their noise more than their manner.
   double speaker_balance = 0;
 };
 
-// Each speaker is normalised on their own neutral and range
-// (training/speaker_normalisation.h). Throws Error if there are no utterances,
-// a speaker's lips cannot be normalised, or no unit survives.
-UnitModel train_model(const std::vector<TrainingUtterance> &utterances, const TrainingOptions &options = {});
+// Each speaker is normalised on their own neutral and range (training/speaker_normalisation.h). Throws Error if there
+// are no utterances, a speaker's lips cannot be normalised, or no unit survives.
+UnitModel train_model(const std::vector<TrainingUtterance>& utterances, const TrainingOptions& options = {});
 
 }  // namespace vocalip

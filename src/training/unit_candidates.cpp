@@ -16,7 +16,7 @@ constexpr double kMinVowelSeconds = 0.02;
 // A unit's trajectory from the frames, or the reason it cannot be made.
 class UnitCutter {
  public:
-  UnitCutter(const std::vector<ScaledFrame> &frames, const SpeakerModel &speaker, std::array<uint16_t, 3> samples)
+  UnitCutter(const std::vector<ScaledFrame>& frames, const SpeakerModel& speaker, std::array<uint16_t, 3> samples)
       : frames_(frames), speaker_(speaker), samples_(samples) {
     std::vector<double> steps;
     for (size_t i = 1; i < frames.size(); ++i) steps.push_back(frames[i].time - frames[i - 1].time);
@@ -24,14 +24,13 @@ class UnitCutter {
   }
 
   // Empty string on success (unit filled in), else the drop reason.
-  std::string cut(const VocalicSpan &span, Unit &unit) const {
+  std::string cut(const VocalicSpan& span, Unit& unit) const {
     if (span.duration(kVowelPart) < kMinVowelSeconds) return "vowel_too_short";
     if (frames_.empty() || span.bounds[0] < frames_.front().time || span.bounds[3] > frames_.back().time)
       return "outside_lip_track";
-    // Every frame that the interpolation touches must be measured (bridged gaps
-    // count as measured).
+    // Every frame that the interpolation touches must be measured (bridged gaps count as measured).
     auto first = std::lower_bound(frames_.begin(), frames_.end(), span.bounds[0] - frame_step_,
-                                  [](const ScaledFrame &f, double t) { return f.time < t; });
+                                  [](const ScaledFrame& f, double t) { return f.time < t; });
     for (auto f = first; f != frames_.end() && f->time <= span.bounds[3] + frame_step_; ++f)
       if (!f->valid) return "invalid_frames";
     for (int part = 0; part < 3; ++part) {
@@ -48,42 +47,40 @@ class UnitCutter {
 
  private:
   LipPoint at(double t) const {
-    auto next = std::lower_bound(frames_.begin(), frames_.end(), t, [](const ScaledFrame &f, double v) { return f.time < v; });
+    auto next = std::lower_bound(frames_.begin(), frames_.end(), t, [](const ScaledFrame& f, double v) { return f.time < v; });
     if (next == frames_.begin()) return displacement(*next, *next, 0);
     if (next == frames_.end()) return displacement(frames_.back(), frames_.back(), 0);
-    const ScaledFrame &a = *(next - 1);
+    const ScaledFrame& a = *(next - 1);
     return displacement(a, *next, (t - a.time) / (next->time - a.time));
   }
-  LipPoint displacement(const ScaledFrame &a, const ScaledFrame &b, double u) const {
+  LipPoint displacement(const ScaledFrame& a, const ScaledFrame& b, double u) const {
     double w = a.width + u * (b.width - a.width), h = a.height + u * (b.height - a.height);
     return {static_cast<float>((w - speaker_.neutral_width) / speaker_.width_scale),
             static_cast<float>((h - speaker_.neutral_height) / speaker_.height_scale)};
   }
 
-  const std::vector<ScaledFrame> &frames_;
-  const SpeakerModel &speaker_;
+  const std::vector<ScaledFrame>& frames_;
+  const SpeakerModel& speaker_;
   std::array<uint16_t, 3> samples_;
   double frame_step_ = 0;
 };
 
-// The vowel sample furthest from neutral: where the mouth reaches for the
-// vowel's target.
-LipPoint peak_of(const Unit &unit) {
+// The vowel sample furthest from neutral: where the mouth reaches for the vowel's target.
+LipPoint peak_of(const Unit& unit) {
   LipPoint best;
   float best_norm = -1;
-  for (const LipPoint &p : unit.parts[kVowelPart]) {
+  for (const LipPoint& p : unit.parts[kVowelPart]) {
     float norm = p.width * p.width + p.height * p.height;
     if (norm > best_norm) best_norm = norm, best = p;
   }
   return best;
 }
 
-// Extremes of the whole trajectory: what a mistracked frame or a misaligned
-// phone shows up in.
-std::array<double, 4> outlier_features(const Unit &unit) {
+// Extremes of the whole trajectory: what a mistracked frame or a misaligned phone shows up in.
+std::array<double, 4> outlier_features(const Unit& unit) {
   std::array<double, 4> f = {-1e9, 1e9, -1e9, 1e9};
-  for (const auto &part : unit.parts)
-    for (const LipPoint &p : part) {
+  for (const auto& part : unit.parts)
+    for (const LipPoint& p : part) {
       f[0] = std::max<double>(f[0], p.height), f[1] = std::min<double>(f[1], p.height);
       f[2] = std::max<double>(f[2], p.width), f[3] = std::min<double>(f[3], p.width);
     }
@@ -91,13 +88,13 @@ std::array<double, 4> outlier_features(const Unit &unit) {
 }
 
 // Marks outliers among the candidates of one speaker, per vowel target.
-std::vector<bool> find_outliers(const std::vector<UnitCandidate> &candidates, double sigmas) {
+std::vector<bool> find_outliers(const std::vector<UnitCandidate>& candidates, double sigmas) {
   constexpr size_t kMinToJudge = 8;
   constexpr double kMinSpread = 0.05;  // model units: below this, differences are tracking noise
   std::vector<bool> outlier(candidates.size(), false);
   std::map<std::string, std::vector<size_t>> by_target;
   for (size_t i = 0; i < candidates.size(); ++i) by_target[candidates[i].default_target].push_back(i);
-  for (const auto &[target, members] : by_target) {
+  for (const auto& [target, members] : by_target) {
     if (members.size() < kMinToJudge) continue;
     for (int k = 0; k < 4; ++k) {
       std::vector<double> values;
@@ -113,7 +110,7 @@ std::vector<bool> find_outliers(const std::vector<UnitCandidate> &candidates, do
   return outlier;
 }
 
-double trajectory_distance(const Unit &a, const Unit &b) {
+double trajectory_distance(const Unit& a, const Unit& b) {
   double sum = 0;
   for (int part = 0; part < 3; ++part)
     for (size_t k = 0; k < a.parts[part].size(); ++k) {
@@ -124,17 +121,15 @@ double trajectory_distance(const Unit &a, const Unit &b) {
   return sum;
 }
 
-// Up to k representatives of a pool: greedy facility location (each step adds
-// the instance that most reduces the weighted sum of every member's distance to
-// its nearest pick), starting from the medoid. Deterministic: ties go to the
-// earlier member. Returns positions in `pool`, in pool order. Pools beyond
-// kMaxSelectionPool are thinned to every s-th member first, so the distance
-// matrix stays small (quadratic memory) however large the corpus.
+// Up to k representatives of a pool: greedy facility location (each step adds the instance that most reduces the
+// weighted sum of every member's distance to its nearest pick), starting from the medoid. Deterministic: ties go to
+// the earlier member. Returns positions in `pool`, in pool order. Pools beyond kMaxSelectionPool are thinned to every
+// s-th member first, so the distance matrix stays small (quadratic memory) however large the corpus.
 constexpr size_t kMaxSelectionPool = 2000;
 
 }  // namespace
 
-std::vector<size_t> pick_representatives(const std::vector<const Unit *> &pool, const std::vector<double> &weight, size_t k) {
+std::vector<size_t> pick_representatives(const std::vector<const Unit*>& pool, const std::vector<double>& weight, size_t k) {
   std::vector<size_t> members;
   const size_t stride = (pool.size() + kMaxSelectionPool - 1) / kMaxSelectionPool;
   for (size_t i = 0; i < pool.size(); i += std::max<size_t>(stride, 1)) members.push_back(i);
@@ -164,22 +159,22 @@ std::vector<size_t> pick_representatives(const std::vector<const Unit *> &pool, 
   return picks;
 }
 
-SpeakerUnits cut_speaker_units(const std::string &name, const std::vector<const TrainingUtterance *> &utterances,
-                               uint32_t speaker_index, const TrainingOptions &options) {
+SpeakerUnits cut_speaker_units(const std::string& name, const std::vector<const TrainingUtterance*>& utterances,
+                               uint32_t speaker_index, const TrainingOptions& options) {
   std::vector<std::vector<ScaledFrame>> frames;
   frames.reserve(utterances.size());
   std::vector<SpeakerTake> takes;
-  for (const TrainingUtterance *u : utterances) {
+  for (const TrainingUtterance* u : utterances) {
     frames.push_back(scaled_frames(u->lips));
     if (!u->timeline.low_confidence) takes.push_back({&frames.back(), &u->timeline});
   }
   SpeakerUnits out;
-  SpeakerModel &speaker = out.speaker;
+  SpeakerModel& speaker = out.speaker;
   speaker = speaker_normalisation(name, takes);
 
   std::vector<UnitCandidate> candidates;
   for (size_t k = 0; k < utterances.size(); ++k) {
-    const TrainingUtterance *u = utterances[k];
+    const TrainingUtterance* u = utterances[k];
     auto spans = vocalic_spans(u->timeline);
     speaker.units_found += static_cast<uint32_t>(spans.size());
     if (u->timeline.low_confidence) {
@@ -188,7 +183,7 @@ SpeakerUnits cut_speaker_units(const std::string &name, const std::vector<const 
     }
     ++speaker.utterances;
     UnitCutter cutter(frames[k], speaker, options.samples_per_part);
-    for (const VocalicSpan &span : spans) {
+    for (const VocalicSpan& span : spans) {
       UnitCandidate c;
       c.language = u->timeline.language;
       c.default_target = span.target;
