@@ -315,6 +315,28 @@ TEST(BlendWeights, BilabialClosureLeavesTargetsMadeForBilabialsOpen) {
 
 // ---- the whole stage on the hand-made model ----
 
+// Unit selection prefers instances typical of their key: three alike and one that hardly opens, the odd one of
+// the requested phone (no target cost without typicality), the others of another phone of the same target.
+TEST(LipMotion, TypicalityCostPrefersTheInstancesTypicalOfTheKey) {
+  UnitModel model = made_model();
+  KeyInstances& a = model.instances.at({kAnyContext, "a", kAnyContext});
+  a.units.clear();
+  for (float strength : {1.0f, 0.95f, 1.05f, 0.2f}) {
+    Unit unit = made_unit("a", kShapes[0].second, strength);
+    unit.phone = strength == 0.2f ? "AA" : "AH";
+    a.units.push_back(static_cast<uint32_t>(model.units.size()));
+    model.units.push_back(unit);
+  }
+  const uint32_t odd = a.units.back();
+  const Timeline timeline = timeline_of({{0, 0.5, "sil"}, {0.5, 0.58, "B"}, {0.58, 0.7, "AA"}, {0.7, 0.78, "P"}, {0.78, 1.3, "sil"}});
+  LipMotionOptions without;
+  without.typicality_cost = 0;
+  EXPECT_EQ(estimate_lip_motion(timeline, model, without).units.at(0).unit, odd);
+  const LipMotion typical = estimate_lip_motion(timeline, model, LipMotionOptions{});
+  EXPECT_NE(typical.units.at(0).unit, odd);
+  EXPECT_GT(LipMotionOptions{}.typicality_cost, 0);
+}
+
 TEST(Synthesis, WeightsAreBoundedContinuousAndCloseAtBilabials) {
   const UnitModel model = made_model();
   const Timeline t = pause_timeline();
