@@ -2,8 +2,7 @@
 // the forced aligner on the utterance's audio (a fresh Aligner per utterance, as training/grid_training.cpp does).
 // Prints one table; every row comes from this one run.
 //
-//   synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE
-//   ...] [--compare-model FILE]
+//   synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE]
 //                      [--grid-adapt DIR] [--grid-eval DIR]
 //
 // Validation holds whole speakers out (training/grid_corpus.h): each speaker but s1 is left out in turn and validated
@@ -23,21 +22,21 @@
 //
 // Methods: this method; the two baselines (timing only: hold targets with linear ramps; Gaussian interpolation), with
 // the same model's target shapes; "one-speaker model": this method with a model trained on s1's training sentences
-// alone (today's recipe before issue 11, with this trainer);
-// --compare-model FILE adds this method with any model file (an earlier
-// default, `git show REV:data/model/default.vocalip`); and ablations.
+// alone (the recipe before issue 11, with this trainer); --compare-model FILE adds this method with any model file
+// (an earlier default: `git show REV:data/model/default.vocalip > old.vocalip`); and ablations.
 //
-// --grid-adapt DIR (../shared/data/grid-adapt) adds the adaptation to one
-// person: each speaker folder's videos are captured by vocalip's own capture and aligned (as `vocalip capture`),
-// split in two by position (even, odd); the default model is adapted (training/adapt.h) to one half and scored on the
-// other's measured lips (the folder's lips CSVs), both ways, against the default model and a model trained on the
-// half alone.
+// --grid-adapt DIR (../shared/data/grid-adapt) adds the adaptation to one person: each speaker folder's videos are
+// captured by vocalip's own capture and aligned (as `vocalip capture`), split in two by position (even, odd); the
+// default model is adapted (training/adapt.h) to one half and scored on the other's measured lips (the folder's lips
+// CSVs), both ways, against the default model and a model trained on the half alone.
 //
-// --grid-eval DIR (../shared/data/grid-eval) adds the final measurement on the
-// evaluation set with the default model: its utterances that kept their video, lips captured by vocalip, timelines
-// aligned from the video's audio; refused with --set (that set never chooses parameters).
-// --timeline-cache DIR keeps the aligned timelines as JSON labels in DIR and
-// reuses them (for repeated runs; delete DIR when the aligner changes).
+// --grid-eval DIR (../shared/data/grid-eval) adds the final measurement on the evaluation set with the default model:
+// its utterances that kept their video, lips captured by vocalip, timelines aligned from the video's audio; refused
+// with --set (that set never chooses parameters). With --grid-adapt too, a speaker of both is also measured with the
+// default model adapted to every one of their --grid-adapt videos.
+//
+// --timeline-cache DIR keeps the aligned timelines as JSON labels in DIR and reuses them (for repeated runs; delete
+// DIR when the aligner changes).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -500,6 +499,7 @@ int main(int argc, char** argv) {
 
     // Adaptation: the default model adapted to half of a person's captured videos, scored on the other half.
     std::vector<std::unique_ptr<UnitModel>> adapted_models;
+    std::map<std::string, std::unique_ptr<UnitModel>> adapted_on_all;  // speaker -> adapted on every video of theirs
     if (!adaptation_dir.empty()) {
       for (const auto& entry : std::filesystem::directory_iterator(adaptation_dir)) {
         if (!std::filesystem::is_directory(entry.path() / "video")) continue;
@@ -511,6 +511,7 @@ int main(int argc, char** argv) {
           r.lips = read_lip_track(entry.path() / "lips" / (u.id + ".csv"));
           reference.push_back(std::move(r));
         }
+        adapted_on_all[speaker] = std::make_unique<UnitModel>(adapt_model(model, captured, adaptation_options));
         for (int fold = 0; fold < 2; ++fold) {
           const std::vector<TrainingUtterance> adapt_from = half(captured, fold), tested = half(reference, 1 - fold);
           const SpeakerModel normalisation = own_normalisation(speaker, tested);
@@ -541,7 +542,14 @@ int main(int argc, char** argv) {
         const SpeakerModel normalisation = seen ? *main_speaker : own_normalisation(speaker, utterances);
         Set set{"grid-eval " + speaker + (seen ? " (held-back sentences)" : " (unseen speaker)"), "grid-eval", {}, &model};
         for (TrainingUtterance& u : utterances) set.utterances.push_back(make_utterance(evaluation, std::move(u), normalisation));
-        sets.push_back(std::move(set));
+        if (auto adapted = adapted_on_all.find(speaker); adapted != adapted_on_all.end()) {
+          Set adapted_set{"grid-eval " + speaker + " (model adapted on all of --grid-adapt)", "grid-eval adapted", set.utterances,
+                          adapted->second.get()};
+          sets.push_back(std::move(set));
+          sets.push_back(std::move(adapted_set));
+        } else {
+          sets.push_back(std::move(set));
+        }
       }
     }
 
@@ -592,7 +600,9 @@ int main(int argc, char** argv) {
     for (const Set& set : sets) {
       if (!pools.count(set.pool)) pool_order.push_back(set.pool);
       for (const Method& method : methods) {
-        if (set.pool.rfind("adaptation", 0) == 0 && method.name != "this method") continue;
+        // Adapted models are this method's alone; the other methods' rows are those of the unadapted sets.
+        const bool adapted = set.pool.find("adapt") != std::string::npos;
+        if (adapted && method.name != "this method") continue;
         auto s = std::make_unique<Scores>();
         try {
           for (const Utterance& u : set.utterances) score(u, method.run(u.data.timeline, *set.model), *s);

@@ -37,7 +37,8 @@ struct BlendSegment {
 };
 
 struct BlendOptions {
-  // Defaults chosen on the development split of the GRID training data (synthesis_accuracy --development).
+  // Defaults chosen on a development split of the GRID s1 training data (before issue 11; synthesis_accuracy --set
+  // now tries them on the leave-one-speaker-out validation).
   double loss_scale = 0.05;  // soft-L1 knee, model units: errors beyond it count linearly
   // Of width errors in the loss, relative to height errors. The vowel targets span only a few directions of
   // (width, height), so much of the trajectory's width cannot be shown; weighting it fully bends the heights

@@ -35,8 +35,8 @@ enum class ScaleSolver { Exact, GradientDescent };     // GradientDescent: the p
 struct LipMotionOptions {
   UnitSelection selection = UnitSelection::Viterbi;
   ScaleSolver solver = ScaleSolver::Exact;
-  // Defaults chosen on a development split of the GRID training data with forced-aligned timelines
-  // (synthesis_accuracy --development --set NAME=VALUE).
+  // Defaults chosen on a development split of the GRID training data with forced-aligned timelines (s1 alone, before
+  // issue 11); typicality_cost on the leave-one-speaker-out validation (synthesis_accuracy --set NAME=VALUE).
   double scale_prior = 0.2;            // model units^2 * s: a 10 % scale change costs about two poor joins
   double gradient_time_scale = 0.02;   // s
   // A part is stretched at most this much; beyond that it plays at this stretch and holds (the vowel in its

@@ -5,7 +5,7 @@
 // The split, in one place: every speaker of the manifest trains the default model, except every kGridHeldOutEvery-th
 // of s1's ids in sorted order (positions 9, 19, 29, ...), which are validation sentences. Choices are validated on
 // speakers no model has seen: each speaker but s1 (grid_fold_speakers) is held out in turn, validated by a model
-// trained on the rest (GridSplit::TrainingWithout). (data/grid-eval is reserved for final measurement and is never
+// trained on the rest (grid_training_without). (data/grid-eval is reserved for final measurement and is never
 // read here.)
 #include <array>
 #include <filesystem>

@@ -29,10 +29,11 @@ struct TrainingOptions {
   int min_peaks_to_decide_target = 10;
   // How far speakers are balanced against each other in the target shapes and the choice of representatives: each
   // unit weighs 1 / (its speaker's accepted units)^speaker_balance (0: every unit alike, so the speaker with most
-  // data weighs most; 1: every speaker alike). Chosen on the leave-one-speaker-out validation
-  // (bench/run_synthesis_accuracy.sh, pooled speech-frame height r of the trajectory): 0 -> 0.672, 0.25 -> 0.660, 0.5
-  // -> 0.649, 1 -> 0.611. The small GRID speakers' lips are tracked less cleanly (lip/audio r 0.23-0.55 against 0.64
-  // for s1), and weighting them up brings in their noise more than their manner.
+  // data weighs most; 1: every speaker alike). Chosen on the leave-one-speaker-out validation (pooled speech-frame
+  // height r of the trajectory, bench/run_synthesis_accuracy.sh): 0 -> 0.701, 0.5 -> 0.683 (before unit selection's
+  // typicality cost: 0 -> 0.672, 0.25 -> 0.660, 0.5 -> 0.649, 1 -> 0.611). The small GRID speakers' lips are
+  // tracked less cleanly (lip/audio r 0.23-0.55 against 0.64 for s1): weighting them up brings in their noise more
+  // than their manner.
   double speaker_balance = 0;
 };
 
