@@ -54,11 +54,13 @@
 #include "capture/video_capture.h"
 #include "core/error.h"
 #include "labels/labels.h"
+#include "lip_scores.h"
 #include "model/default_model.h"
 #include "model/model_file.h"
 #include "model/vocalic_units.h"
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
+#include "synthesis_methods.h"
 #include "training/adapt.h"
 #include "training/grid_corpus.h"
 #include "training/speaker_normalisation.h"
@@ -67,6 +69,7 @@
 namespace {
 
 using namespace vocalip;
+using namespace vocalip::bench;
 
 constexpr double kEvaluationFps = 100;             // the weights are continuous; 100 fps resolves them
 constexpr double kClosureToleranceSeconds = 0.04;  // one GRID video frame (the lips are measured at 25 fps)
@@ -130,39 +133,9 @@ Utterance make_utterance(const std::filesystem::path& grid, TrainingUtterance da
   return u;
 }
 
-// What a method produces for one utterance: the trajectory and the lips its weights show, as functions of time.
-struct Estimate {
-  std::function<LipSample(double)> trajectory;
-  std::function<LipSample(double)> shown;
-};
-
 struct Method {
   std::string name;
   std::function<Estimate(const Timeline&, const UnitModel&)> run;  // the set's model
-};
-
-class Pearson {
- public:
-  void add(double x, double y) {
-    n_ += 1, sx_ += x, sy_ += y, sxx_ += x * x, syy_ += y * y, sxy_ += x * y, se_ += (x - y) * (x - y);
-  }
-  double r() const {
-    const double cov = sxy_ - sx_ * sy_ / n_, vx = sxx_ - sx_ * sx_ / n_, vy = syy_ - sy_ * sy_ / n_;
-    return vx > 0 && vy > 0 ? cov / std::sqrt(vx * vy) : std::nan("");
-  }
-  double rmse() const { return std::sqrt(se_ / n_); }
-
- private:
-  double n_ = 0, sx_ = 0, sy_ = 0, sxx_ = 0, syy_ = 0, sxy_ = 0, se_ = 0;
-};
-
-// Paired samples of one set and method: estimate and measurement, [trajectory, shown], per frame selection.
-struct Samples {
-  std::vector<double> height[2], width[2], true_height, true_width;
-  void add(const LipSample est[2], LipSample truth) {
-    for (int m = 0; m < 2; ++m) height[m].push_back(est[m].height), width[m].push_back(est[m].width);
-    true_height.push_back(truth.height), true_width.push_back(truth.width);
-  }
 };
 
 struct Scores {
@@ -191,96 +164,6 @@ void score(const Utterance& u, const Estimate& e, Scores& s) {
         lowest = std::min(lowest, e.shown(time).height);
     s.rig_closed += lowest <= kRigClosedHeight;
   }
-}
-
-double pearson(const std::vector<double>& x, const std::vector<double>& y) {
-  Pearson p;
-  for (size_t i = 0; i < x.size(); ++i) p.add(x[i], y[i]);
-  return p.r();
-}
-
-std::vector<double> z_scored(const std::vector<double>& v) {
-  double mean = 0, square = 0;
-  for (double x : v) mean += x / static_cast<double>(v.size());
-  for (double x : v) square += (x - mean) * (x - mean) / static_cast<double>(v.size());
-  const double sd = square > 0 ? std::sqrt(square) : 1;
-  std::vector<double> out;
-  for (double x : v) out.push_back((x - mean) / sd);
-  return out;
-}
-
-// Each set's samples z-scored on their own, then concatenated.
-Samples pooled(const std::vector<const Samples*>& parts) {
-  Samples out;
-  auto append = [](std::vector<double>& to, const std::vector<double>& from) {
-    const std::vector<double> z = z_scored(from);
-    to.insert(to.end(), z.begin(), z.end());
-  };
-  for (const Samples* s : parts) {
-    for (int m = 0; m < 2; ++m) append(out.height[m], s->height[m]), append(out.width[m], s->width[m]);
-    append(out.true_height, s->true_height), append(out.true_width, s->true_width);
-  }
-  return out;
-}
-
-// Baseline: each vowel holds its target over its segment, with linear ramps between (as MMDAgent-EX lip keys):
-// through consonants from one vowel to the next, to neutral within a pause.
-Estimate hold_and_ramp(const Timeline& timeline, const UnitModel& model) {
-  std::map<std::string, LipSample> shape;
-  for (const TargetShape& t : model.targets) shape[t.name] = {t.shape.width, t.shape.height};
-  std::vector<std::pair<double, LipSample>> keys;
-  for (const BlendSegment& s : blend_segments(timeline, model)) {
-    if (auto it = shape.find(s.group); it != shape.end()) {
-      keys.push_back({s.start, it->second}), keys.push_back({s.end, it->second});
-    } else if (s.group == kPause) {
-      const double ramp = std::min(0.1, (s.end - s.start) / 2);
-      keys.push_back({s.start + ramp, {}}), keys.push_back({s.end - ramp, {}});
-    }
-  }
-  auto at = [keys](double t) -> LipSample {
-    if (t <= keys.front().first) return keys.front().second;
-    if (t >= keys.back().first) return keys.back().second;
-    auto next = std::upper_bound(keys.begin(), keys.end(), t, [](double v, const auto& k) { return v < k.first; });
-    auto prev = next - 1;
-    const double span = next->first - prev->first, u = span > 0 ? (t - prev->first) / span : 1;
-    return {prev->second.width + u * (next->second.width - prev->second.width),
-            prev->second.height + u * (next->second.height - prev->second.height)};
-  };
-  return {at, at};
-}
-
-// Baseline: Gaussian interpolation of the vowel targets from timing alone (as Yano et al. 2007): one Gaussian per
-// vowel segment at its centre, sigma half its length, weights summed and clamped to [0, 1].
-Estimate gaussian_interpolation(const Timeline& timeline, const UnitModel& model) {
-  std::map<std::string, size_t> index;
-  std::vector<LipSample> shapes;
-  for (const TargetShape& t : model.targets) index[t.name] = shapes.size(), shapes.push_back({t.shape.width, t.shape.height});
-  struct Bump {
-    size_t target;
-    double centre, sigma;
-  };
-  std::vector<Bump> bumps;
-  for (const BlendSegment& s : blend_segments(timeline, model))
-    if (auto it = index.find(s.group); it != index.end())
-      bumps.push_back({it->second, (s.start + s.end) / 2, std::max(0.03, (s.end - s.start) / 2)});
-  auto at = [bumps, shapes](double t) -> LipSample {
-    std::vector<double> w(shapes.size(), 0);
-    for (const Bump& b : bumps) w[b.target] += std::exp(-0.5 * std::pow((t - b.centre) / b.sigma, 2));
-    LipSample x;
-    for (size_t n = 0; n < shapes.size(); ++n) {
-      const double v = std::min(w[n], 1.0);
-      x.width += v * shapes[n].width, x.height += v * shapes[n].height;
-    }
-    return x;
-  };
-  return {at, at};
-}
-
-Estimate from_synthesis(const Timeline& timeline, const UnitModel& model, const SynthesisOptions& options) {
-  SynthesisResult r = synthesize(timeline, model, options);
-  auto trajectory = std::make_shared<LipTrajectory>(std::move(r.motion.trajectory));
-  auto shown = std::make_shared<LipTrajectory>(std::move(r.reproduction));
-  return {[trajectory](double t) { return trajectory->at(t); }, [shown](double t) { return shown->at(t); }};
 }
 
 std::string fixed(double v, int digits) {
