@@ -5,9 +5,11 @@
 
 #include <filesystem>
 
+#include "capture/labelled_track.h"
 #include "core/tsv.h"
 #include "model/default_model.h"
 #include "model/model_file.h"
+#include "training/train.h"
 #include "test_support.h"
 
 namespace vocalip::testing {
@@ -289,9 +291,21 @@ TEST(CliCaptureTrain, AdaptingTheDefaultModelToCapturedVideoLearnsThePerson) {
   // README of grid-adapt: 0.02 interocular units at b/p, 0.13 at rest. The neutral is her closed mouth.
   EXPECT_LT(s4.neutral_height, 0.07);
   EXPECT_GT(adapted.units.size(), base.units.size());
-  size_t moved = 0;
-  for (size_t n = 0; n < base.targets.size(); ++n) moved += !(adapted.targets[n].shape == base.targets[n].shape);
-  EXPECT_GE(moved, 3u);  // GRID sentences hold most vowels
+  // The target shapes move from the base's toward hers: those of a model of her takes alone.
+  std::vector<TrainingUtterance> hers;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    if (entry.path().extension() == ".json") {
+      LabelledLipTrack track = read_labelled_track(entry.path());
+      hers.push_back({track.speaker, track.utterance, bridge_short_gaps(std::move(track.lips)), std::move(track.timeline)});
+    }
+  const UnitModel own = train_model(hers);
+  size_t toward = 0;
+  for (size_t n = 0; n < base.targets.size(); ++n) {
+    if (own.targets[n].peaks == 0) continue;
+    auto distance = [](LipPoint a, LipPoint b) { return std::hypot(a.width - b.width, a.height - b.height); };
+    toward += distance(adapted.targets[n].shape, own.targets[n].shape) < distance(base.targets[n].shape, own.targets[n].shape);
+  }
+  EXPECT_GE(toward, 3u);  // GRID sentences hold most vowels
   CommandResult animate = run_cli("animate --text 'bin blue at f two now' --model " + quoted(dir / "s4.vocalip") + " -o -");
   ASSERT_EQ(animate.exit_code, 0) << animate.err;
 

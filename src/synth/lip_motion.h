@@ -44,7 +44,9 @@ struct LipMotionOptions {
   double max_stretch = 2.5;
   // Target cost of unit selection, added to eq. 1's join cost: an instance of another phone of the same
   // target (AE for AA, the first half of AY for AA) or one warped far from its own timing fits worse.
-  double phone_mismatch_cost = 0.01;     // per unit whose source phone (or diphthong half) differs
+  // Per unit whose source phone (or diphthong half) differs: 0.01 on s1 alone; on the leave-one-speaker-out
+  // validation (pooled speech height r of the trajectory) 0.01 -> 0.701, 0.03 -> 0.709, 0.1 -> 0.710, 0.3 -> 0.710.
+  double phone_mismatch_cost = 0.1;
   double duration_mismatch_cost = 0.02;  // times sum over parts of log(new / source duration)^2
   // Times the instance's mean squared distance from its key's median trajectory (model units^2): prefers the
   // instances typical of the key, whichever speaker they come from, over its unusual ones. Leave-one-speaker-
