@@ -125,6 +125,18 @@ TEST(View, ServesTheViewerTheResultTheAudioAndTheModelUntilSigterm) {
   auto missing = client.Get("/secret.txt");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
+  // Only the page it was started for: another Host (a DNS-rebinding page) is refused, localhost is served.
+  const std::string port = match[1];
+  for (const std::string& other : std::vector<std::string>{"evil.example:" + port, "evil.example", "127.0.0.1", "localhost:1" + port, "[::1]:" + port}) {
+    auto refused = client.Get("/animation.json", {{"Host", other}});
+    ASSERT_TRUE(refused) << other;
+    EXPECT_EQ(refused->status, 403) << other;
+    EXPECT_EQ(refused->body.find("\"weights\""), std::string::npos) << other;
+  }
+  auto local = client.Get("/animation.json", {{"Host", "localhost:" + port}});
+  ASSERT_TRUE(local);
+  EXPECT_EQ(local->status, 200);
+  EXPECT_EQ(local->body, read_file(animation));
   EXPECT_EQ(view.stop(), 0);
 }
 

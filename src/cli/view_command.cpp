@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -188,6 +189,15 @@ int run_view(const ViewOptions& options) {
     throw Error("cannot listen on " + std::string(host) + ":" + std::to_string(options.port) +
                 ": the port is in use or not allowed; choose another with --port, or --port 0 for a free one");
   const std::string url = "http://" + std::string(host) + ":" + std::to_string(port) + "/" + query;
+  // Only the browser it was started for: a page elsewhere that rebinds its own name to 127.0.0.1 (DNS rebinding)
+  // sends its own name as the Host, and must not read the session's audio and animation.
+  const std::set<std::string> own_hosts = {std::string(host) + ":" + std::to_string(port), "localhost:" + std::to_string(port)};
+  server.set_pre_routing_handler([own_hosts](const httplib::Request& request, httplib::Response& response) {
+    if (own_hosts.count(request.get_header_value("Host"))) return httplib::Server::HandlerResponse::Unhandled;
+    response.status = 403;
+    response.set_content("vocalip view answers only requests for 127.0.0.1 or localhost on its own port\n", "text/plain");
+    return httplib::Server::HandlerResponse::Handled;
+  });
   // Until now a signal ends the process as usual; from here on it stops the server and returns.
   if (pipe(stop_pipe) != 0) throw Error("cannot create a pipe to wait for Ctrl-C");
   struct sigaction action {};
