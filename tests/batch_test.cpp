@@ -255,6 +255,9 @@ TEST(Batch, ReRunSkipsUnchangedLinesAndRedoesOnlyAChangedOne) {
   auto first = run_cli(batch);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_EQ(events(first.err).count("done"), 4u);
+  // Wall times to the millisecond, written as such.
+  for (const auto& [kind, event] : events(first.err))
+    if (kind == "done") EXPECT_LE(event.at("seconds").dump().size(), std::string("123.456").size()) << event.dump();
   const std::string line0_before = read_file(output_of(dir / "out", 0));
 
   auto again = run_cli(batch);

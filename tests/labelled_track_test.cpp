@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 
 #include "core/error.h"
@@ -41,6 +42,26 @@ TEST(LabelledTrack, RoundTripKeepsLipsValidityAndTimeline) {
   EXPECT_DOUBLE_EQ(read.lips.frames[4].inner_height, 6.5);
   EXPECT_DOUBLE_EQ(read.lips.frames[3].face_scale, 46.125);
   EXPECT_EQ(read.timeline.segments, original.timeline.segments);
+}
+
+// Numbers as people write them: 55.931 (a thousandth of a pixel), not 55.931000000000004.
+TEST(LabelledTrack, NumbersCarryTheDigitsTheyMeanAndNoMore) {
+  LabelledLipTrack track = sample_track();
+  track.lips.frames[0].width = 55.9309999;
+  track.lips.frames[1].width = 55.931;
+  track.lips.frames[3].inner_height = 0.1 + 0.2;
+  track.lips.frames[4].time = 0.16000000000000003;
+  track.lips.frames[4].face_scale = -0.0001;
+  const std::string text = format_labelled_track(track);
+  EXPECT_NE(text.find("55.931,"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.3,"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.16\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("-0"), std::string::npos) << text;
+  for (size_t dot = text.find('.'); dot != std::string::npos; dot = text.find('.', dot + 1)) {
+    size_t digits = 0;
+    while (dot + 1 + digits < text.size() && std::isdigit(static_cast<unsigned char>(text[dot + 1 + digits]))) ++digits;
+    EXPECT_LE(digits, 6u) << text.substr(dot - 3, 20);
+  }
 }
 
 TEST(LabelledTrack, InvalidFramesAreWrittenAsNullNotAsNumbers) {

@@ -16,9 +16,15 @@ constexpr int kVersion = 1;
 constexpr const char* kFormatName = "vocalip-lip-track";
 
 // Lip values to a thousandth of their unit (sub-pixel landmarks carry about that much), times to the microsecond.
-double rounded(double value, double step) { return std::round(value / step) * step; }
+// Divided by the power of ten, not multiplied by its reciprocal: the nearest double to 55.931, which JSON writes as
+// 55.931, where round(x / 1e-3) * 1e-3 gave 55.931000000000004.
+double rounded(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  const double result = std::round(value * scale) / scale;
+  return result == 0 ? 0.0 : result;  // no "-0"
+}
 
-Json measured(double value, bool valid) { return valid ? Json(rounded(value, 1e-3)) : Json(nullptr); }
+Json measured(double value, bool valid) { return valid ? Json(rounded(value, 3)) : Json(nullptr); }
 
 // A 0/1 flag column entry (true/false accepted too); anything else is an error, not a number to convert.
 bool flag(const Json& value, const char* column, size_t frame) {
@@ -33,7 +39,7 @@ std::string format_labelled_track(const LabelledLipTrack& track) {
   Json time = Json::array(), width = Json::array(), inner = Json::array(), outer = Json::array(),
        scale = Json::array(), valid = Json::array(), bridged = Json::array();
   for (const LipFrame& frame : track.lips.frames) {
-    time.push_back(rounded(frame.time, 1e-6));
+    time.push_back(rounded(frame.time, 6));
     width.push_back(measured(frame.width, frame.valid));
     inner.push_back(measured(frame.inner_height, frame.valid));
     outer.push_back(measured(frame.outer_height, frame.valid));

@@ -1,4 +1,5 @@
 // vocalip batch MANIFEST [--jobs N] [--progress json] [--fps 30] [--model FILE] [--force] [--output-dir DIR]
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -37,7 +38,7 @@ nlohmann::ordered_json line_event(const LineOutcome& outcome) {
   }
   event["output"] = outcome.output;
   if (outcome.status == Status::Done) {
-    event["seconds"] = outcome.seconds;
+    event["seconds"] = std::round(outcome.seconds * 1000) / 1000;  // wall time to the millisecond, not 0.41223567
     if (outcome.low_confidence) event["warning"] = "the audio matches the transcript poorly";
   }
   return event;
