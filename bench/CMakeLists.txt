@@ -25,3 +25,8 @@ target_compile_definitions(synthesis_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAUL
 add_executable(stream_accuracy stream_accuracy.cpp)
 target_link_libraries(stream_accuracy PRIVATE vocalip_lib)
 target_compile_definitions(stream_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
+
+# Soak of vocalip stream: an hour of speech through the program, memory, piece latency and frames (issue 15).
+add_executable(stream_soak stream_soak.cpp)
+target_link_libraries(stream_soak PRIVATE vocalip_lib)
+target_compile_definitions(stream_soak PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
