@@ -63,7 +63,7 @@ int run_train(const TrainOptions& options) {
 
 Run add_train_command(CLI::App& app) {
   auto options = std::make_shared<TrainOptions>();
-  CLI::App* command = app.add_subcommand("train", "Train a vocalic-unit model from labelled lip tracks or a GRID corpus");
+  CLI::App* command = app.add_subcommand("train", "Train a vocalic-unit model from labelled lip tracks or a GRID corpus, or adapt one to a person (--adapt)");
   command->add_option("corpus", options->corpora, "Labelled lip tracks (.json from vocalip capture) or GRID corpus folders")->required();
   command->add_option("-o,--output", options->output, "Model file to write")->required();
   command->add_option("--adapt", options->adapt,
