@@ -329,11 +329,13 @@ TEST(LipMotion, TypicalityCostPrefersTheInstancesTypicalOfTheKey) {
   }
   const uint32_t odd = a.units.back();
   const Timeline timeline = timeline_of({{0, 0.5, "sil"}, {0.5, 0.58, "B"}, {0.58, 0.7, "AA"}, {0.7, 0.78, "P"}, {0.78, 1.3, "sil"}});
-  LipMotionOptions without;
+  // A phone mismatch that costs less than the odd one's distance from the others (it hardly opens: about 0.25).
+  LipMotionOptions with;
+  with.phone_mismatch_cost = 0.01;
+  LipMotionOptions without = with;
   without.typicality_cost = 0;
   EXPECT_EQ(estimate_lip_motion(timeline, model, without).units.at(0).unit, odd);
-  const LipMotion typical = estimate_lip_motion(timeline, model, LipMotionOptions{});
-  EXPECT_NE(typical.units.at(0).unit, odd);
+  EXPECT_NE(estimate_lip_motion(timeline, model, with).units.at(0).unit, odd);
   EXPECT_GT(LipMotionOptions{}.typicality_cost, 0);
 }
 
