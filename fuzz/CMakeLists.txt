@@ -5,7 +5,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "VOCALIP_FUZZ needs clang (CC=clang CXX=clang++)")
 endif()
 
-set(VOCALIP_FUZZERS labels model lip_track manifest english japanese audio gltf)
+set(VOCALIP_FUZZERS labels model lip_track manifest english japanese audio gltf video)
 foreach(name IN LISTS VOCALIP_FUZZERS)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
   target_link_libraries(${name}_fuzzer PRIVATE vocalip_lib)

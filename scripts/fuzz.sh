@@ -8,7 +8,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
-fuzzers="${FUZZERS:-labels model lip_track manifest english japanese audio gltf}"
+fuzzers="${FUZZERS:-labels model lip_track manifest english japanese audio gltf video}"
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DVOCALIP_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link" >/dev/null || exit 1
@@ -20,7 +20,7 @@ cmake --build build-fuzz --target "${targets[@]}" -j"$(nproc)" || exit 1
 # capture tracks and audio headers with a little audio larger.
 max_len_of() {
   case "$1" in
-    model|lip_track|audio|gltf) echo 65536 ;;
+    model|lip_track|audio|gltf|video) echo 65536 ;;
     english|japanese) echo 4096 ;;
     *) echo 16384 ;;
   esac

@@ -175,8 +175,13 @@ void check_usable_audio(const Audio& audio, const std::filesystem::path& video) 
 
 LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& options,
                       const CaptureProgressCallback& progress) {
-  GrayFrameReader reader(video);
+  GrayFrameReader reader(video);  // a file that is no video is refused before the landmark model loads
   FaceLandmarker landmarker(options.landmark_model, options.chip_size);
+  return capture_detail::capture_lips(reader, landmarker, video, options.max_bridged_frames, progress);
+}
+
+LipTrack capture_detail::capture_lips(GrayFrameReader& reader, FaceLandmarker& landmarker, const std::filesystem::path& video,
+                                      int max_bridged_frames, const CaptureProgressCallback& progress) {
   FaceTracker tracker(landmarker);
   LipTrack track;
   GrayFrame frame;
@@ -194,7 +199,7 @@ LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& 
     throw Error("no face found in any of the " + std::to_string(track.frames.size()) + " frames of " + quoted(video) +
                 (damaged_frames > 0 ? " (" + std::to_string(damaged_frames) + " of them damaged)" : std::string()) +
                 "; capture needs a frontal, well-lit face at least 80 pixels wide");
-  return bridge_short_gaps(std::move(track), options.max_bridged_frames);
+  return bridge_short_gaps(std::move(track), max_bridged_frames);
 }
 
 CaptureCounts count_frames(const LipTrack& track) {

@@ -38,6 +38,15 @@ using CaptureProgressCallback = std::function<void(const CaptureProgress&)>;
 LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& options = {},
                       const CaptureProgressCallback& progress = {});
 
+namespace capture_detail {
+class GrayFrameReader;
+class FaceLandmarker;
+// capture_lips on an opened video with a landmark model already loaded (video names the file in messages): for
+// callers that capture many videos with one model, as the video fuzzer does.
+LipTrack capture_lips(GrayFrameReader& reader, FaceLandmarker& landmarker, const std::filesystem::path& video,
+                      int max_bridged_frames, const CaptureProgressCallback& progress = {});
+}  // namespace capture_detail
+
 struct CaptureCounts {
   int frames = 0;     // all frames
   int measured = 0;   // valid and not bridged: the face was tracked there
