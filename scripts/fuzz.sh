@@ -8,7 +8,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
-fuzzers="${FUZZERS:-labels model lip_track manifest english japanese audio gltf video}"
+fuzzers="${FUZZERS:-labels model lip_track manifest english japanese audio gltf video face_tracking}"
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DVOCALIP_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link" >/dev/null || exit 1
@@ -21,6 +21,7 @@ cmake --build build-fuzz --target "${targets[@]}" -j"$(nproc)" || exit 1
 max_len_of() {
   case "$1" in
     model|lip_track|audio|gltf|video) echo 65536 ;;
+    face_tracking) echo 75 ;;  # a byte a frame of the 75-frame video
     english|japanese) echo 4096 ;;
     *) echo 16384 ;;
   esac

@@ -177,20 +177,25 @@ LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& 
                       const CaptureProgressCallback& progress) {
   GrayFrameReader reader(video);  // a file that is no video is refused before the landmark model loads
   FaceLandmarker landmarker(options.landmark_model, options.chip_size);
-  return capture_detail::capture_lips(reader, landmarker, video, options.max_bridged_frames, progress);
+  const auto next = [&reader](GrayFrame& frame) { return reader.next(frame); };
+  const auto wrapped = [&](const CaptureProgress& p) {
+    if (progress) progress({p.frames_done, reader.expected_frames()});
+  };
+  return capture_detail::capture_lips(next, landmarker, video, options.max_bridged_frames, wrapped);
 }
 
-LipTrack capture_detail::capture_lips(GrayFrameReader& reader, FaceLandmarker& landmarker, const std::filesystem::path& video,
-                                      int max_bridged_frames, const CaptureProgressCallback& progress) {
+LipTrack capture_detail::capture_lips(const std::function<bool(GrayFrame&)>& next_frame, FaceLandmarker& landmarker,
+                                      const std::filesystem::path& video, int max_bridged_frames,
+                                      const CaptureProgressCallback& progress) {
   FaceTracker tracker(landmarker);
   LipTrack track;
   GrayFrame frame;
   int damaged_frames = 0;
-  while (reader.next(frame)) {
+  while (next_frame(frame)) {
     damaged_frames += frame.damaged ? 1 : 0;
     std::optional<FaceShape> face = tracker.track(frame);
     track.frames.push_back(face ? measure_lips(frame.time, *face) : untracked_frame(frame.time));
-    if (progress) progress({int(track.frames.size()), reader.expected_frames()});
+    if (progress) progress({int(track.frames.size()), 0});
   }
   if (track.frames.empty() || damaged_frames == int(track.frames.size()))
     throw Error("video file is corrupt or truncated: no intact frame could be decoded from " + quoted(video) +

@@ -39,12 +39,13 @@ LipTrack capture_lips(const std::filesystem::path& video, const CaptureOptions& 
                       const CaptureProgressCallback& progress = {});
 
 namespace capture_detail {
-class GrayFrameReader;
+struct GrayFrame;
 class FaceLandmarker;
-// capture_lips on an opened video with a landmark model already loaded (video names the file in messages): for
-// callers that capture many videos with one model, as the video fuzzer does.
-LipTrack capture_lips(GrayFrameReader& reader, FaceLandmarker& landmarker, const std::filesystem::path& video,
-                      int max_bridged_frames, const CaptureProgressCallback& progress = {});
+// capture_lips on decoded frames (next_frame fills the next one, false at the end) with a landmark model already
+// loaded; video names the source in messages. For callers that load the model once for many videos, as the
+// fuzzers do. progress gets 0 for the frames expected.
+LipTrack capture_lips(const std::function<bool(GrayFrame&)>& next_frame, FaceLandmarker& landmarker,
+                      const std::filesystem::path& video, int max_bridged_frames, const CaptureProgressCallback& progress = {});
 }  // namespace capture_detail
 
 struct CaptureCounts {
