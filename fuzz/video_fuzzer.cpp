@@ -26,8 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = "/proc/self/fd/" + std::to_string(fd);
   try {
     vocalip::capture_detail::GrayFrameReader reader(path);
-    vocalip::capture_detail::capture_lips([&reader](vocalip::capture_detail::GrayFrame& f) { return reader.next(f); },
-                                          landmarker, path, vocalip::kDefaultMaxBridgedFrames);
+    vocalip::capture_detail::capture_lips([&reader](vocalip::capture_detail::GrayFrame& f) { return reader.next(f); }, landmarker,
+                                          path, vocalip::kDefaultMaxBridgedFrames);
   } catch (const vocalip::Error&) {
   }
   try {

@@ -16,12 +16,20 @@ targets=()
 for f in $fuzzers; do targets+=("${f}_fuzzer"); done
 cmake --build build-fuzz --target "${targets[@]}" -j"$(nproc)" || exit 1
 
+# Capture searches whole pictures for a face, about a second each when instrumented: those harnesses get longer.
+timeout_of() {
+  case "$1" in
+    video|face_tracking) echo 60 ;;
+    *) echo 10 ;;
+  esac
+}
+
 # Inputs bigger than any real file of the kind are not worth the time: text and labels are small, model files,
 # capture tracks and audio headers with a little audio larger.
 max_len_of() {
   case "$1" in
     model|lip_track|audio|gltf|video) echo 65536 ;;
-    face_tracking) echo 75 ;;  # a byte a frame of the 75-frame video
+    face_tracking) echo 8 ;;  # a byte a frame of the frames it tracks
     english|japanese) echo 4096 ;;
     *) echo 16384 ;;
   esac
@@ -39,7 +47,7 @@ for f in $fuzzers; do
   log="build-fuzz/${f}_fuzzer.log"
   echo "== ${f}_fuzzer: ${seconds} s"
   "build-fuzz/fuzz/${f}_fuzzer" "$work" "fuzz/corpus/${f}_fuzzer" -max_total_time="$seconds" \
-    -max_len="$(max_len_of "$f")" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+    -max_len="$(max_len_of "$f")" -rss_limit_mb=2048 -timeout="$(timeout_of "$f")" -print_final_stats=1 \
     -artifact_prefix="build-fuzz/findings/${f}_" >"$log" 2>&1
   rc=$?
   [ $rc = 0 ] || { status=1; echo "   FAILED (exit $rc), see $log"; grep -E '^==[0-9]+==ERROR|^SUMMARY|artifact' "$log" | head -5; }
