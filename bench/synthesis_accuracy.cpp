@@ -311,16 +311,14 @@ int main(int argc, char** argv) {
     else if (arg == "--grid-eval" && i + 1 < argc)
       evaluation = argv[++i];
     else {
-      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--timeline-cache "
-                   "DIR] [--set NAME=VALUE ...] [--compare-model FILE] "
+      std::cerr << "usage: synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE] "
                    "[--grid-adapt DIR] [--grid-eval DIR]\n";
       return 2;
     }
   }
   if (!evaluation.empty() && !settings.empty()) {
-    std::cerr << "synthesis_accuracy: --grid-eval is the final measurement, "
-                 "not for --set runs (the evaluation set is never used to "
-                 "choose parameters)\n";
+    std::cerr << "synthesis_accuracy: --grid-eval is the final measurement, not for --set runs (the evaluation set is never used "
+                 "to choose parameters)\n";
     return 2;
   }
   try {
@@ -461,21 +459,16 @@ int main(int argc, char** argv) {
                             [&](const Timeline& t, const UnitModel&) { return from_synthesis(t, *compared, ours); }});
 
     std::printf(
-        "Synthesis accuracy on GRID, forced-aligned timelines; "
-        "validation leaves each speaker but s1 out in turn "
-        "(model of the whole training split: %zu utterances of %zu "
-        "speakers, %zu units, %zu bytes, trained in %.1f s, %s)\n",
+        "Synthesis accuracy on GRID, forced-aligned timelines; validation leaves each speaker but s1 out in turn (model of the "
+        "whole training split: %zu utterances of %zu speakers, %zu units, %zu bytes, trained in %.1f s, %s)\n",
         training.size(), model.speakers.size(), model.units.size(), serialize_model(model).size(), train_seconds,
         same ? "byte-identical to the embedded default model" : "differs from the embedded default model (retrain it?)");
     std::printf(
-        "traj = estimated lip motion (eq. 1); shown = sum K_n w_n of "
-        "the weights (eq. 2); baselines have one curve; "
-        "pooled rows z-score each speaker, then pool\n\n");
+        "traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve; pooled rows "
+        "z-score each speaker, then pool\n\n");
     std::printf(
-        "| set | method | speech: r height traj | r height shown | r "
-        "width traj | r width shown | whole clip: r height traj "
-        "| r height shown | r width traj | r width shown | closure on "
-        "a rig |\n");
+        "| set | method | speech: r height traj | r height shown | r width traj | r width shown | whole clip: r height traj | r "
+        "height shown | r width traj | r width shown | closure on a rig |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::map<std::string, std::map<std::string, std::vector<const Samples*>>> pools;  // pool -> method -> parts
     std::vector<std::string> pool_order;

@@ -46,7 +46,6 @@ int run_train(const TrainOptions& options) {
     utterances.push_back({track.speaker, track.utterance.empty() ? corpus : track.utterance,
                           bridge_short_gaps(std::move(track.lips)), std::move(track.timeline)});
   }
-  if (!options.adapt.empty() && utterances.empty()) throw Error("--adapt needs the person's lip tracks (vocalip capture)");
   UnitModel model;
   if (options.adapt.empty()) {
     model = train_model(utterances);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "phones/phone_set.h"
@@ -54,6 +55,11 @@ double target_cost(const Unit& unit, const VocalicSpan& span, const LipMotionOpt
 // candidates' per-sample median: how atypical it is of its key. The median, because the representatives
 // include the key's unusual instances on purpose (training picks them to cover the pool).
 std::vector<double> atypicality(const UnitModel& model, const std::vector<uint32_t>& candidates) {
+  const auto median_of = [](std::vector<double>& v) {
+    const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), middle, v.end());
+    return *middle;
+  };
   std::vector<double> out(candidates.size(), 0);
   if (candidates.size() < 3) return out;
   size_t samples = 0;
@@ -65,12 +71,7 @@ std::vector<double> atypicality(const UnitModel& model, const std::vector<uint32
         const LipPoint& p = model.units[u].parts[part][k];
         widths.push_back(p.width), heights.push_back(p.height);
       }
-      const auto middle = widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2);
-      std::nth_element(widths.begin(), middle, widths.end());
-      const double median_width = *middle;
-      const auto middle_h = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);
-      std::nth_element(heights.begin(), middle_h, heights.end());
-      const double median_height = *middle_h;
+      const double median_width = median_of(widths), median_height = median_of(heights);
       for (size_t c = 0; c < candidates.size(); ++c) {
         const LipPoint& p = model.units[candidates[c]].parts[part][k];
         out[c] += std::pow(p.width - median_width, 2) + std::pow(p.height - median_height, 2);
@@ -334,6 +335,7 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   std::vector<WarpedUnit> previous, current;
   std::vector<size_t> counts(n);
   std::vector<std::vector<double>> target_costs(n);
+  std::map<const KeyInstances*, std::vector<double>> atypicality_of;
   const double tau2 = options.gradient_time_scale * options.gradient_time_scale;
   std::vector<OverlapTerms> terms;
   for (size_t i = 0; i < n; ++i) {
@@ -349,9 +351,11 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     for (const Overlap* o : {i > 0 ? &overlaps[i - 1] : nullptr, i + 1 < n ? &overlaps[i] : nullptr})
       if (o && o->joined) lo = std::min(lo, o->lo), hi = std::max(hi, o->hi);
     for (uint32_t u : candidates[i]) target_costs[i].push_back(target_cost(model.units.at(u), span, options));
-    if (options.typicality_cost > 0) {
-      const std::vector<double> distance = atypicality(model, candidates[i]);
-      for (size_t c = 0; c < distance.size(); ++c) target_costs[i][c] += options.typicality_cost * distance[c];
+    if (options.typicality_cost > 0 && candidates[i].size() == found.instances->units.size()) {
+      // Spans of one key share their candidates: each key's atypicality is worked out once a timeline.
+      auto [cached, added] = atypicality_of.try_emplace(found.instances);
+      if (added) cached->second = atypicality(model, candidates[i]);
+      for (size_t c = 0; c < cached->second.size(); ++c) target_costs[i][c] += options.typicality_cost * cached->second[c];
     }
     warp_range[i] = {grid_floor(lo) - 1, grid_ceil(hi) + 1};
     current.clear();

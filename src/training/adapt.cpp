@@ -75,23 +75,16 @@ UnitModel adapt_model(const UnitModel& base, const std::vector<TrainingUtterance
     if (!by_id.emplace(u.id, &u).second) throw Error("speaker " + name + ": utterance id '" + u.id + "' is given twice");
   }
   for (const SpeakerModel& s : base.speakers)
-    if (s.name == name)
-      throw Error("speaker '" + name +
-                  "' is already in the base model; capture with another "
-                  "--speaker name");
+    if (s.name == name) throw Error("speaker '" + name + "' is already in the base model; capture with another --speaker name");
   if (base.samples_per_part != options.training.samples_per_part)
-    throw Error(
-        "the base model samples its units differently from these "
-        "training options");
+    throw Error("the base model samples its units differently from these training options");
 
   std::vector<const TrainingUtterance*> ordered;
   for (const auto& [id, u] : by_id) ordered.push_back(u);
   const uint32_t index = static_cast<uint32_t>(base.speakers.size());
   SpeakerUnits cut = cut_speaker_units(name, ordered, index, options.training);
   if (cut.accepted.empty())
-    throw Error("speaker " + name +
-                ": no usable unit in the lip tracks (vowels too short, lips "
-                "not tracked, or all outliers)");
+    throw Error("speaker " + name + ": no usable unit in the lip tracks (vowels too short, lips not tracked, or all outliers)");
   for (UnitCandidate& c : cut.accepted) c.unit.key.vowel = vowel_target(base, c.language, c.unit.phone, c.unit.phone_part);
 
   UnitModel model = base;

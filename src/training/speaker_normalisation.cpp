@@ -74,9 +74,7 @@ SpeakerModel speaker_normalisation(const std::string& name, const std::vector<Sp
     collect_speech(*take.frames, *take.timeline, speech_width, speech_height);
   }
   if (speech_height.empty())
-    throw Error("speaker " + name +
-                ": no validly tracked frame during speech; check the lip "
-                "tracks and their timelines");
+    throw Error("speaker " + name + ": no validly tracked frame during speech; check the lip tracks and their timelines");
   double w0 = 0, h0 = 0;
   if (closures.size() >= kMinClosures) {
     std::vector<double> widths, heights;

@@ -180,10 +180,7 @@ UnitModel train_model(const std::vector<TrainingUtterance>& utterances, const Tr
     model.speakers.push_back(std::move(cut.speaker));
     for (UnitCandidate& c : cut.accepted) accepted.push_back(std::move(c));
   }
-  if (accepted.empty())
-    throw Error(
-        "no usable unit in the training data (see the drop counts of "
-        "each speaker)");
+  if (accepted.empty()) throw Error("no usable unit in the training data (see the drop counts of each speaker)");
 
   const std::vector<double> weight = speaker_weights(accepted, options.speaker_balance);
   learn_targets(model, accepted, weight, options.min_peaks_to_decide_target);
