@@ -41,3 +41,16 @@ if(NODE_PROGRAM)
     set_tests_properties(browser_${browser_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
 endif()
+
+# The Blender add-on in real headless Blender (tests/blender/addon_test.py), a ctest test per test method so they
+# run in parallel; each skips (exit 77) where Blender is not installed.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/blender/addon_test.py VOCALIP_BLENDER_TESTS REGEX "^    def test_")
+foreach(line IN LISTS VOCALIP_BLENDER_TESTS)
+  string(REGEX REPLACE "^    def (test_[a-z0-9_]+).*" "\\1" method "${line}")
+  add_test(NAME BlenderAddon.${method}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_addon_test.sh ${CMAKE_BINARY_DIR}/integrations/vocalip_blender.zip
+                   $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR}/examples/hello.wav ${CMAKE_SOURCE_DIR}/examples/hello.txt
+                   AddonTest.${method})
+  set_tests_properties(BlenderAddon.${method} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blender/addon_test.py)

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
+#include <vector>
 
 #include "capture/labelled_track.h"
 #include "core/tsv.h"
@@ -189,6 +192,34 @@ TEST(CliAnimate, TheMouthClosesAtEveryBilabialAndOpensOnVowels) {
   }
   EXPECT_GE(bilabials, 5);  // My, name, move, my, five, big, smile ... in examples/hello.txt
   EXPECT_GT(open_vowels / vowels, 0.8);
+}
+
+TEST(CliAnimate, ProgressJsonIsOneEventALineOnStderrForProgramsThatDriveIt) {
+  // The Blender add-on reads these: every stderr line an event, progress rising to 1, the warning as an event too.
+  CommandResult result = run_cli("animate " + quoted(kExampleAudio) + " --text 'bin blue at f two now' --progress json -o -");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::istringstream lines(result.err);
+  std::vector<double> done;
+  int warnings = 0;
+  for (std::string line; std::getline(lines, line);) {
+    nlohmann::json event = nlohmann::json::parse(line);  // throws on a line that is not JSON
+    if (event.at("event") == "progress") {
+      EXPECT_EQ(event.at("stage"), "aligning");
+      done.push_back(event.at("done").get<double>());
+    } else {
+      EXPECT_EQ(event.at("event"), "warning") << line;
+      EXPECT_NE(event.at("warning").get<std::string>().find("matches the transcript poorly"), std::string::npos);
+      ++warnings;
+    }
+  }
+  ASSERT_FALSE(done.empty());
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  EXPECT_EQ(done.back(), 1.0);
+  EXPECT_EQ(warnings, 1);
+  EXPECT_EQ(nlohmann::json::parse(result.out).at("targets").size(), 5u);
+  CommandResult unknown = run_cli("animate " + quoted(kExampleAudio) + " --text hi --progress xml -o -");
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("--progress"), std::string::npos) << unknown.err;
 }
 
 TEST(CliAnimate, IdenticalInputGivesIdenticalOutput) {

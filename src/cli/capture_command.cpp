@@ -30,15 +30,17 @@ int run_capture(const CaptureCommandOptions& options) {
   track.utterance = video.stem().string();
   track.source = video.filename().string();
   {
-    ProgressLine line("tracking the face", !options.input.quiet);
+    ProgressLine line("tracking the face", !options.input.quiet,
+                      options.input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
     track.lips = capture_lips(video, {}, [&](const CaptureProgress& progress) {
       if (progress.frames_expected > 0) line(std::min(1.0, double(progress.frames_done) / progress.frames_expected));
     });
   }
   CaptureCounts counts = count_frames(track.lips);
   if (!options.input.quiet && counts.untracked > 0)
-    std::cerr << "vocalip: warning: the face was not tracked in " << counts.untracked << " of " << counts.frames
-              << " frames; those frames carry no lip data\n";
+    warn("the face was not tracked in " + std::to_string(counts.untracked) + " of " + std::to_string(counts.frames) +
+             " frames; those frames carry no lip data",
+         options.input.json_progress);
   // The sound track is aligned with the text (or the labels are read) as for an audio file.
   UtteranceInput speech = options.input;
   speech.audio.clear();

@@ -36,9 +36,10 @@ struct UtteranceInput {
   std::string labels;
   std::string lang = "auto";
   bool quiet = false;
+  bool json_progress = false;  // --progress json
 };
 
-// Registers AUDIO, --text, --text-file, --lang and -q on a command; with_labels adds --labels.
+// Registers AUDIO, --text, --text-file, --lang, -q and --progress on a command; with_labels adds --labels.
 void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_labels);
 
 struct Utterance {
@@ -66,17 +67,23 @@ class ChosenModel {
 };
 
 // "vocalip: aligning 42%" on one line of stderr, redrawn as it goes; a newline when done. Only on a terminal:
-// redrawn lines in a log file are noise.
+// redrawn lines in a log file are noise. As JSON (--progress json), for programs that drive vocalip (the Blender
+// add-on): {"event":"progress","stage":"aligning","done":0.42} a line on stderr at each percent, on any stderr.
 class ProgressLine {
  public:
-  ProgressLine(std::string what, bool enabled);
+  enum class Style { Terminal, Json };
+  ProgressLine(std::string what, bool enabled, Style style = Style::Terminal);
   ~ProgressLine();
   void operator()(double done);
 
  private:
   std::string what_;
   bool enabled_;
+  Style style_;
   int shown_ = -1;
 };
+
+// A warning on stderr: "vocalip: warning: ..." or, with json, {"event":"warning","warning":"..."}.
+void warn(const std::string& warning, bool json);
 
 }  // namespace vocalip::cli

@@ -4,6 +4,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "align/aligner.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
@@ -49,18 +51,29 @@ ChosenModel::ChosenModel(const std::string& path) {
     own_ = load_model(path);
 }
 
-ProgressLine::ProgressLine(std::string what, bool enabled)
-    : what_(std::move(what)), enabled_(enabled && isatty(STDERR_FILENO)) {}
+ProgressLine::ProgressLine(std::string what, bool enabled, Style style)
+    : what_(std::move(what)), enabled_(enabled && (style == Style::Json || isatty(STDERR_FILENO))), style_(style) {}
 
 ProgressLine::~ProgressLine() {
-  if (enabled_ && shown_ >= 0) std::cerr << "\n";
+  if (enabled_ && style_ == Style::Terminal && shown_ >= 0) std::cerr << "\n";
 }
 
 void ProgressLine::operator()(double done) {
   int percent = int(done * 100);
   if (!enabled_ || percent == shown_) return;
   shown_ = percent;
-  std::cerr << "\rvocalip: " << what_ << " " << percent << "%" << std::flush;
+  if (style_ == Style::Json)
+    std::cerr << nlohmann::ordered_json{{"event", "progress"}, {"stage", what_}, {"done", percent / 100.0}}.dump() << "\n"
+              << std::flush;
+  else
+    std::cerr << "\rvocalip: " << what_ << " " << percent << "%" << std::flush;
+}
+
+void warn(const std::string& warning, bool json) {
+  if (json)
+    std::cerr << nlohmann::ordered_json{{"event", "warning"}, {"warning", warning}}.dump() << "\n" << std::flush;
+  else
+    std::cerr << "vocalip: warning: " << warning << "\n";
 }
 
 void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_labels) {
@@ -75,6 +88,11 @@ void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_l
   command.add_option("--lang", input.lang, "Language of the text: en, ja or auto (by script)")
       ->check(CLI::IsMember({"en", "ja", "auto"}));
   command.add_flag("-q,--quiet", input.quiet, "No progress or warnings on stderr");
+  command
+      .add_option_function<std::string>(
+          "--progress", [&input](const std::string&) { input.json_progress = true; },
+          "json: progress and warnings as one JSON event a line on stderr, for programs that drive vocalip")
+      ->check(CLI::IsMember({"json"}));
 }
 
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio) {
@@ -94,12 +112,16 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
   }
   utterance.duration = audio->duration();
   {
-    ProgressLine progress("aligning", !input.quiet && audio->duration() > kProgressFromSeconds);
+    ProgressLine progress("aligning", !input.quiet && (input.json_progress || audio->duration() > kProgressFromSeconds),
+                          input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
     utterance.timeline = Aligner().align(*audio, transcript, std::ref(progress));
   }
-  if (utterance.timeline.low_confidence && !input.quiet)
-    std::cerr << "vocalip: warning: the audio matches the transcript poorly (confidence "
-              << utterance.timeline.confidence << "); check that the text is what is spoken\n";
+  if (utterance.timeline.low_confidence && !input.quiet) {
+    std::ostringstream warning;
+    warning << "the audio matches the transcript poorly (confidence " << utterance.timeline.confidence
+            << "); check that the text is what is spoken";
+    warn(warning.str(), input.json_progress);
+  }
   return utterance;
 }
 
