@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 import bpy
@@ -259,6 +260,22 @@ class AddonTest(unittest.TestCase):
         result, error = run_operator()
         self.assertEqual(result, {"FINISHED"}, error)
         self.assert_follows(obj, reference_weights(WAV), 1, {t: t.upper() for t in "aiueo"})
+
+    def test_a_background_run_reports_vocalips_progress_and_can_be_cancelled(self):
+        # What the modal operator polls from its timer to show progress in the status bar.
+        from vocalip_blender import cli
+        run = cli.Run(VOCALIP, WAV, FPS, text_file=TXT)
+        waited = 0.0
+        while not run.poll() and waited < 120:
+            time.sleep(0.05)
+            waited += 0.05
+        weights = run.result()
+        self.assertEqual((run.stage, run.progress), ("aligning", 1.0))
+        self.assertEqual(weights["weights"], reference_weights(WAV)["weights"])
+        cancelled = cli.Run(VOCALIP, WAV, FPS, text_file=TXT)
+        folder = cancelled._folder.name
+        cancelled.cancel()
+        self.assertFalse(os.path.exists(folder))
 
     def test_the_addon_is_the_cli_version(self):
         import vocalip_blender
