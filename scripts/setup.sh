@@ -2,7 +2,7 @@
 # Installs every Debian package vocalip needs on a fresh machine, then configures and builds.
 #   scripts/setup.sh            install + build (Release)
 #   VOCALIP_SKIP_APT=1 ...      build only (packages already there)
-#   VOCALIP_WITH_BLENDER=1 ...  also Debian's Blender, for the add-on's tests (several hundred MB; CI sets it)
+#   VOCALIP_WITH_BLENDER=1 ...  also Debian's Blender (and Xvfb), for the add-on's tests (several hundred MB; CI sets it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,7 +22,7 @@ packages=(
   libtinygltf-dev libcpp-httplib-dev
   chromium
 )
-if [ "${VOCALIP_WITH_BLENDER:-0}" = 1 ]; then packages+=(blender); fi
+if [ "${VOCALIP_WITH_BLENDER:-0}" = 1 ]; then packages+=(blender xvfb xauth); fi
 
 if [ "${VOCALIP_SKIP_APT:-0}" != 1 ]; then
   sudo=""

@@ -53,4 +53,8 @@ foreach(line IN LISTS VOCALIP_BLENDER_TESTS)
                    AddonTest.${method})
   set_tests_properties(BlenderAddon.${method} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+add_test(NAME BlenderAddon.the_panel_and_the_modal_run_work_in_the_interface
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_addon_test.sh --window ${CMAKE_BINARY_DIR}/integrations/vocalip_blender.zip
+                 $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR}/examples/hello.wav ${CMAKE_SOURCE_DIR}/examples/hello.txt)
+set_tests_properties(BlenderAddon.the_panel_and_the_modal_run_work_in_the_interface PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blender/addon_test.py)

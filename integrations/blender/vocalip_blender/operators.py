@@ -56,6 +56,8 @@ class VOCALIP_OT_lip_sync(bpy.types.Operator):
             raise cli.VocalipError("vocalip's output has other targets than a i u e o; update vocalip")
         action = keying.key_line(job.obj, job.line, weights, job.shape_keys, job.start_frame, settings.tolerance,
                                  settings.interpolation)
+        for target, shape_key in job.shape_keys.items():  # shown in the panel: what was keyed, to change by hand
+            setattr(job.obj.vocalip_mouth, target, shape_key)
         frames = max(len(v) for v in weights["weights"].values())
         if job.sound_from_file:
             line.ensure_sound_strip(context.scene, job, frames)

@@ -23,7 +23,7 @@ class VOCALIP_PT_lip_sync(bpy.types.Panel):
         obj = context.object
 
         column = layout.column(align=True)
-        column.prop(settings, "sound_source", expand=True)
+        column.row(align=True).prop(settings, "sound_source", expand=True)
         if settings.sound_source == "STRIP":
             if scene.sequence_editor:
                 column.prop_search(settings, "sound_strip", scene.sequence_editor, "sequences_all", text="")
@@ -34,10 +34,12 @@ class VOCALIP_PT_lip_sync(bpy.types.Panel):
             column.prop(settings, "start_frame")
 
         column = layout.column(align=True)
-        column.prop(settings, "text_source", expand=True)
+        column.row(align=True).prop(settings, "text_source", expand=True)
         field = {"FIELD": "text", "TEXT_BLOCK": "text_block", "FILE": "text_file"}[settings.text_source]
         column.prop(settings, field, text="")
-        layout.prop(settings, "language")
+        row = layout.row()
+        row.label(text="Language")
+        row.prop(settings, "language", text="")
 
         box = layout.box()
         row = box.row()
