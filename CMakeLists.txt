@@ -15,6 +15,8 @@ pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx)
 # Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist: keep only real paths.
 list(FILTER POCKETSPHINX_INCLUDE_DIRS EXCLUDE REGEX "^/usr/include/sphinxbase$")
 pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+# VMC protocol output of vocalip stream (OSC over UDP).
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_library(MECAB_LIBRARY mecab REQUIRED)
@@ -55,7 +57,7 @@ target_compile_definitions(vocalip_lib PRIVATE
   VOCALIP_ESPEAK_DATA_DIR="${VOCALIP_ESPEAK_DATA_DIR}")
 target_link_libraries(vocalip_lib PUBLIC
   PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK
-  nlohmann_json::nlohmann_json ${MECAB_LIBRARY} PkgConfig::CAIRO)
+  nlohmann_json::nlohmann_json ${MECAB_LIBRARY} PkgConfig::CAIRO PkgConfig::LIBLO)
 target_link_libraries(vocalip_lib PRIVATE PkgConfig::FFMPEG dlib::dlib)
 
 file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

@@ -20,6 +20,7 @@ packages=(
   libdlib-dev libdlib-data
   libcairo2-dev fonts-ipafont-gothic
   libtinygltf-dev libcpp-httplib-dev
+  liblo-dev liblo-tools
   chromium
 )
 if [ "${VOCALIP_WITH_BLENDER:-0}" = 1 ]; then packages+=(blender xvfb xauth); fi

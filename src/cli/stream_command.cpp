@@ -1,20 +1,23 @@
 // vocalip stream [--text "..." | --text-file F] [--lang] [--lookahead 0.15] [--fps 30] [--model FILE]
-//                [--format jsonl|csv]
+//                [--format jsonl|csv] [--vmc HOST:PORT [--vmc-names vrm0|vrm1|A,I,U,E,O]]
 // Raw 16 kHz mono s16le PCM on stdin, in whatever pieces it arrives; one line per final frame on stdout, flushed
 // at once, e.g. `ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream --text-file line.txt`. Without a
-// transcript, phones are recognised (less accurate).
+// transcript, phones are recognised (less accurate). With --vmc, each frame also goes to a VTuber app as VMC
+// protocol messages (OSC over UDP) as soon as it is out.
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
 #include "core/error.h"
 #include "stream/streaming_lip_sync.h"
+#include "stream/vmc_sender.h"
 
 namespace vocalip::cli {
 namespace {
@@ -25,10 +28,14 @@ struct StreamCommandOptions {
   double fps = 30;
   std::string model;
   std::string format = "jsonl";
+  std::string vmc;
+  std::string vmc_names = "vrm0";
 };
 
-void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv) {
+void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv,
+                  VmcSender* vmc) {
   for (const StreamFrame& f : frames) {
+    if (vmc) vmc->send(f);
     if (csv) {
       std::printf("%.4f", f.time);
       for (double w : f.weights) std::printf(",%.4f", w);
@@ -45,6 +52,7 @@ void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std:
 int run_stream(const StreamCommandOptions& options) {
   if (isatty(STDIN_FILENO))
     throw Error("stream reads raw 16 kHz mono 16-bit PCM on stdin; pipe it in, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream ...");
+  if (options.vmc.empty() && options.vmc_names != "vrm0") throw Error("--vmc-names goes with --vmc HOST:PORT");
   const ChosenModel chosen_model(options.model);
   StreamOptions stream_options;
   stream_options.lookahead = options.lookahead;
@@ -55,6 +63,8 @@ int run_stream(const StreamCommandOptions& options) {
                                     : StreamingLipSync(chosen_model.get(), stream_options);
   const bool csv = options.format == "csv";
   const std::vector<std::string>& targets = sync.targets();
+  std::optional<VmcSender> vmc;
+  if (!options.vmc.empty()) vmc.emplace(parse_vmc_address(options.vmc), vmc_blend_names(options.vmc_names, targets));
   if (csv) {
     std::printf("time");
     for (const std::string& t : targets) std::printf(",%s", t.c_str());
@@ -78,13 +88,13 @@ int run_stream(const StreamCommandOptions& options) {
         held = bytes[size_t(i)];
       odd = !odd;
     }
-    write_frames(sync.push(samples), targets, csv);
+    write_frames(sync.push(samples), targets, csv, vmc ? &*vmc : nullptr);
   }
   if (odd)
     throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
   if (sync.received_seconds() == 0)
     throw Error("no audio on stdin; pipe in raw 16 kHz mono s16le PCM, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 -");
-  write_frames(sync.finish(), targets, csv);
+  write_frames(sync.finish(), targets, csv, vmc ? &*vmc : nullptr);
   return 0;
 }
 
@@ -105,6 +115,11 @@ Run add_stream_command(CLI::App& app) {
   command->add_option("--model", options->model, "Unit model file (default: the built-in model trained on GRID)");
   command->add_option("--format", options->format, "Output lines: jsonl (one JSON object a frame) or csv")
       ->check(CLI::IsMember({"jsonl", "csv"}))
+      ->capture_default_str();
+  command->add_option("--vmc", options->vmc,
+                      "Also send each frame to a VTuber app over the VMC protocol (OSC/UDP), e.g. 127.0.0.1:39539");
+  command->add_option("--vmc-names", options->vmc_names,
+                      "Blend shapes for a i u e o over VMC: vrm0 (A I U E O), vrm1 (aa ih ou ee oh) or NAME,NAME,...")
       ->capture_default_str();
   return [command, options] { return command->parsed() ? run_stream(*options) : -1; };
 }
