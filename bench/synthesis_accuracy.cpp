@@ -61,6 +61,7 @@
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
 #include "synthesis_methods.h"
+#include "voice_only_methods.h"
 #include "training/adapt.h"
 #include "training/grid_corpus.h"
 #include "training/speaker_normalisation.h"
@@ -296,6 +297,7 @@ int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache, evaluation, adaptation_dir,
                         compare_model;
   std::vector<std::string> settings;
+  bool voice_only = false;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc)
@@ -310,9 +312,11 @@ int main(int argc, char** argv) {
       adaptation_dir = argv[++i];
     else if (arg == "--grid-eval" && i + 1 < argc)
       evaluation = argv[++i];
+    else if (arg == "--voice-only")
+      voice_only = true;
     else {
       std::cerr << "usage: synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE] "
-                   "[--grid-adapt DIR] [--grid-eval DIR]\n";
+                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only]\n";
       return 2;
     }
   }
@@ -453,6 +457,27 @@ int main(int argc, char** argv) {
         {"ablation: Gaussians in vowels only",
          [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, vowels_only); }},
     };
+    // --voice-only: the same utterances from their audio alone (GRID's <speaker>/audio/<id>.flac; the grid-eval and
+    // adaptation sets keep theirs in their videos and are left out). Closure is still at the transcript's p/b/m.
+    std::map<const Timeline*, std::filesystem::path> audio_of;
+    std::map<const Timeline*, Timeline> recognised;
+    if (voice_only) {
+      for (const Set& set : sets) {
+        if (set.pool != "validation") continue;
+        for (const Utterance& u : set.utterances) {
+          const std::filesystem::path audio = grid / u.data.speaker / "audio" / (u.data.id + ".flac");
+          audio_of[&u.data.timeline] = audio;
+          recognised[&u.data.timeline] = recognised_timeline(
+              audio, cache.empty() ? cache : cache / ("recognised_" + u.data.speaker + "_" + u.data.id + ".json"));
+        }
+      }
+      // Inserted after "this method", offline first.
+      methods.insert(methods.begin() + 1,
+                     {Method{"voice only, offline (recognised phones)",
+                             [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, ours); }},
+                      Method{"voice only, live (150 ms look-ahead)",
+                             [&](const Timeline& t, const UnitModel& m) { return from_live_stream(audio_of.at(&t), m, ours, 0.15); }}});
+    }
     if (compared)
       methods.insert(methods.begin() + 2,
                      Method{"model " + compare_model.filename().string(),
@@ -479,6 +504,8 @@ int main(int argc, char** argv) {
         // Adapted models are this method's alone; the other methods' rows are those of the unadapted sets.
         const bool adapted = set.pool.find("adapt") != std::string::npos;
         if (adapted && method.name != "this method") continue;
+        if (method.name.rfind("voice only", 0) == 0 && (set.utterances.empty() || !recognised.count(&set.utterances.front().data.timeline)))
+          continue;
         auto s = std::make_unique<Scores>();
         try {
           for (const Utterance& u : set.utterances) score(u, method.run(u.data.timeline, *set.model), *s);

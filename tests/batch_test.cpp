@@ -125,7 +125,7 @@ TEST(BatchManifest, EachBadLineIsReportedWithItsNumberAndReason) {
   Manifest manifest = parse_csv_manifest(
       "audio,text,text_file,lang,output,format\n"
       "a.wav,hello,,en,a.json,\n"      // good
-      "b.wav,,,en,b.json,\n"           // empty text
+      ",,,en,b.json,\n"                // no audio and no text (audio alone is recognised)
       "c.wav,hello,,fr,c.json,\n"      // unknown language
       "d.wav,hello,t.txt,en,d.json,\n" // both text and text_file
       "e.wav,hello,,en,,\n"            // no output
@@ -137,14 +137,14 @@ TEST(BatchManifest, EachBadLineIsReportedWithItsNumberAndReason) {
   std::map<int, std::string> reasons;
   for (const InvalidLine& line : manifest.invalid) reasons[line.line_number] = line.reason;
   ASSERT_EQ(reasons.size(), 7u);
-  EXPECT_NE(reasons[3].find("empty text"), std::string::npos);
+  EXPECT_NE(reasons[3].find("no audio and no text"), std::string::npos);
   EXPECT_NE(reasons[4].find("unknown language 'fr'"), std::string::npos);
   EXPECT_NE(reasons[5].find("both text and text_file"), std::string::npos);
   EXPECT_NE(reasons[6].find("no output"), std::string::npos);
   EXPECT_FALSE(reasons[7].empty());
   EXPECT_NE(reasons[8].find("also the output of line 2"), std::string::npos);
   EXPECT_NE(reasons[9].find("4 fields where the header has 6"), std::string::npos);
-  EXPECT_EQ(manifest.invalid.front().audio, "b.wav");
+  EXPECT_EQ(manifest.invalid[1].audio, "c.wav");
 }
 
 TEST(BatchManifest, CsvHeaderMustNameKnownColumnsAndOutput) {
@@ -209,7 +209,7 @@ TEST(Batch, BrokenLinesAreReportedWhileEveryGoodLineCompletes) {
   csv += speech[0].audio.string() + "," + speech[0].text + ",en," + out + "/good0.json\n";             // line 2
   csv += (dir / "missing.wav").string() + ",hello there,en," + out + "/missing.json\n";                // line 3
   csv += (dir / "corrupt.wav").string() + ",hello there,en," + out + "/corrupt.json\n";                // line 4
-  csv += speech[1].audio.string() + ",,en," + out + "/empty.json\n";                                   // line 5
+  csv += speech[1].audio.string() + ",,en," + out + "/untranscribed.json\n";                           // line 5: recognised
   csv += speech[2].audio.string() + "," + speech[2].text + ",fr," + out + "/french.json\n";            // line 6
   csv += speech[3].audio.string() + "," + speech[3].text + ",en," + (dir / "not-a-folder/x.json").string() + "\n";  // 7
   csv += speech[6].audio.string() + "," + speech[6].text + ",en," + out + "/good1.json\n";             // line 8
@@ -220,26 +220,26 @@ TEST(Batch, BrokenLinesAreReportedWhileEveryGoodLineCompletes) {
   auto by_kind = events(run.err);
   ASSERT_EQ(by_kind.count("start"), 1u) << run.err;
   EXPECT_EQ(by_kind.find("start")->second["lines"], 7);
-  EXPECT_EQ(by_kind.count("done"), 2u) << run.err;
+  EXPECT_EQ(by_kind.count("done"), 3u) << run.err;
   std::map<int, std::string> errors;
   for (auto [it, end] = by_kind.equal_range("failed"); it != end; ++it)
     errors[it->second["line"].get<int>()] = it->second["error"].get<std::string>();
-  ASSERT_EQ(errors.size(), 5u) << run.err;
+  ASSERT_EQ(errors.size(), 4u) << run.err;
   EXPECT_NE(errors[3].find("missing.wav"), std::string::npos) << errors[3];
   EXPECT_NE(errors[4].find("corrupt.wav"), std::string::npos) << errors[4];
-  EXPECT_NE(errors[5].find("empty text"), std::string::npos) << errors[5];
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir / "out" / "untranscribed.json")).at("recognised").get<bool>());
   EXPECT_NE(errors[6].find("unknown language 'fr'"), std::string::npos) << errors[6];
   EXPECT_NE(errors[7].find("not-a-folder"), std::string::npos) << errors[7];
   const nlohmann::json& finished = by_kind.find("finished")->second;
-  EXPECT_EQ(finished["succeeded"], 2);
-  EXPECT_EQ(finished["failed"], 5);
+  EXPECT_EQ(finished["succeeded"], 3);
+  EXPECT_EQ(finished["failed"], 4);
   // The summary on stderr names each failure with its line.
-  for (int line : {3, 4, 5, 6, 7}) EXPECT_NE(run.err.find("vocalip: line " + std::to_string(line) + " ("), std::string::npos);
+  for (int line : {3, 4, 6, 7}) EXPECT_NE(run.err.find("vocalip: line " + std::to_string(line) + " ("), std::string::npos);
 
   // The good lines are whole (they parse), the bad ones left nothing, and no temporary file is left.
   for (const char* good : {"good0.json", "good1.json"})
     EXPECT_TRUE(nlohmann::json::accept(read_file(dir / "out" / good))) << good;
-  for (const char* bad : {"missing.json", "corrupt.json", "empty.json", "french.json"})
+  for (const char* bad : {"missing.json", "corrupt.json", "french.json"})
     EXPECT_FALSE(std::filesystem::exists(dir / "out" / bad)) << bad;
   EXPECT_EQ(temporary_files(dir.path()), std::vector<std::string>{});
 }
@@ -353,7 +353,7 @@ TEST(Batch, JsonLinesWithJapaneseTextFilesEqualSingleRuns) {
   }
 }
 
-TEST(Batch, FolderOfAudioWithSameNamedTranscripts) {
+TEST(Batch, FolderOfAudioWithSameNamedTranscriptsAndOneWithout) {
   REQUIRE_REAL_SPEECH();
   std::vector<Speech> speech = real_speech();
   TempDir dir;
@@ -365,11 +365,14 @@ TEST(Batch, FolderOfAudioWithSameNamedTranscripts) {
   }
   std::filesystem::copy_file(speech[6].audio, dir / "voice" / "untranscribed.wav");
   auto run = run_cli("batch " + shell_quoted(dir / "voice") + " --output-dir " + shell_quoted(dir / "anim") + " --progress json");
-  EXPECT_NE(run.exit_code, 0);  // one audio file has no transcript
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   auto by_kind = events(run.err);
-  EXPECT_EQ(by_kind.count("done"), 3u) << run.err;
-  ASSERT_EQ(by_kind.count("failed"), 1u) << run.err;
-  EXPECT_NE(by_kind.find("failed")->second["error"].get<std::string>().find("untranscribed.txt"), std::string::npos);
+  EXPECT_EQ(by_kind.count("done"), 4u) << run.err;
+  // The file without a transcript is animated from its recognised phones, as `animate` without text does.
+  auto alone = run_cli("animate " + shell_quoted(dir / "voice" / "untranscribed.wav") + " -q -o " + shell_quoted(dir / "alone.json"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_EQ(read_file(dir / "anim" / "untranscribed.json"), read_file(dir / "alone.json"));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir / "alone.json")).at("recognised").get<bool>());
   for (size_t i = 0; i < 3; ++i) {
     auto single = run_cli("animate " + shell_quoted(dir / "voice" / ("u" + std::to_string(i) + speech[i].audio.extension().string())) +
                           " --text-file " + shell_quoted(dir / "voice" / ("u" + std::to_string(i) + ".txt")) + " -o " + shell_quoted(dir / "single.json"));

@@ -95,9 +95,53 @@ TEST(Cli, TextFileThatIsNotAudioIsRejected) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out.json"));
 }
 
-TEST(Cli, MissingTranscriptIsOneClearLine) {
+TEST(Cli, WithoutATranscriptThePhonesAreRecognisedFromTheVoice) {
   CommandResult result = run_cli("align " + quoted(kExampleAudio) + " -o -");
-  expect_one_line_error(result, "--text");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err.rfind("vocalip: note: no transcript", 0), 0u) << result.err;  // one line: a transcript is better
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  const nlohmann::json timeline = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(timeline.at("recognised").get<bool>());
+  const nlohmann::json& phonemes = timeline.at("phonemes");
+  ASSERT_GT(phonemes.size(), 10u);
+  EXPECT_EQ(phonemes.front().at("start").get<double>(), 0.0);
+  EXPECT_NEAR(phonemes.back().at("end").get<double>(), timeline.at("duration").get<double>(), 1e-6);
+  int vowels = 0, bilabials = 0;
+  for (size_t k = 0; k < phonemes.size(); ++k) {
+    if (k > 0) EXPECT_EQ(phonemes[k].at("start"), phonemes[k - 1].at("end"));
+    const std::string group = phonemes[k].at("group");
+    vowels += group.size() == 1 && std::string("aiueo").find(group) != std::string::npos;
+    bilabials += group == "bilabial";
+  }
+  // "Hello! My name is Vocalip, and I move my lips when I speak: five vowels, a pause, and a big smile."
+  EXPECT_GE(vowels, 15);
+  EXPECT_GE(bilabials, 3);
+
+  CommandResult animated = run_cli("animate " + quoted(kExampleAudio) + " -q -o -");
+  ASSERT_EQ(animated.exit_code, 0) << animated.err;
+  EXPECT_TRUE(animated.err.empty()) << animated.err;
+  const nlohmann::json weights = nlohmann::json::parse(animated.out);
+  EXPECT_TRUE(weights.at("recognised").get<bool>());
+  for (const auto& [target, values] : weights.at("weights").items())
+    for (double w : values) ASSERT_TRUE(w >= 0 && w <= 1) << target;
+}
+
+TEST(Cli, WithoutATranscriptNoiseAndNearSilenceAreTheMouthAtRest) {
+  TempDir dir;
+  for (const char* volume : {"0.002", "0.3"}) {  // room tone, and loud white noise
+    const std::filesystem::path noise = dir / (std::string("noise") + volume + ".wav");
+    ASSERT_EQ(std::system(("sox -n -r 16000 -c 1 " + quoted(noise) + " synth 2 whitenoise vol " + volume).c_str()), 0);
+    CommandResult result = run_cli("animate " + quoted(noise) + " -q -o -");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json weights = nlohmann::json::parse(result.out);
+    EXPECT_EQ(weights.at("weights").at("a").size(), 61u);
+    for (const auto& [target, values] : weights.at("weights").items())
+      for (double w : values) ASSERT_EQ(w, 0.0) << target << " " << volume;
+  }
+}
+
+TEST(Cli, NoAudioAndNoTranscriptIsOneClearLine) {
+  expect_one_line_error(run_cli("align -o -"), "no transcript and no audio");
 }
 
 TEST(Cli, UnknownOutputExtensionNamesTheSupportedOnes) {

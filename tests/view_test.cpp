@@ -186,7 +186,7 @@ TEST(View, RefusesBadInputsBeforeServing) {
   write_file(dir / "line.aiff", "FORM");
   expect_one_line_error(run_cli("view " + quoted(dir / "line.aiff") + " --animation " + quoted(animation) + " --no-open"),
                         "a browser cannot play");
-  expect_one_line_error(run_cli("view " + quoted(kExampleAudio) + " --no-open"), "no transcript");
+  expect_one_line_error(run_cli("view --no-open"), "no transcript and no audio");
   CommandResult both = run_cli("view --animation " + quoted(animation) + " --text hello --no-open");
   EXPECT_NE(both.exit_code, 0);
   EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;

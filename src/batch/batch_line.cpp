@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "core/input_limits.h"
@@ -66,6 +67,15 @@ const JapaneseFrontEnd& BatchResources::japanese() const {
   return *japanese_;
 }
 
+namespace {
+Animation animation_of(Timeline timeline, double duration, const BatchResources& resources) {
+  SynthesisOptions synthesis;
+  synthesis.fps = resources.fps();
+  SynthesisResult result = synthesize(timeline, resources.model(), synthesis);
+  return {std::move(timeline), std::move(result.weights), std::move(result.lip), duration};
+}
+}  // namespace
+
 std::string line_content_hash(const BatchLine& line, const BatchResources& resources) {
   Fnv1a hash;
   hash.add_field(kBatchVersion);
@@ -90,10 +100,16 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
   if (!line.audio.empty()) export_options.sound_file = std::filesystem::absolute(line.audio).string();
 
   std::string text = line_text(line);
-  Language language = choose_language(line.lang, text);
-  Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);
   Timeline timeline;
   double duration = 0;
+  if (!line.audio.empty() && line.text.empty() && line.text_file.empty()) {
+    Audio audio = load_audio(line.audio);
+    duration = audio.duration();
+    timeline = recognise_phones(audio);
+    return export_bytes(animation_of(std::move(timeline), duration, resources), format, export_options);
+  }
+  Language language = choose_language(line.lang, text);
+  Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);
   if (line.audio.empty()) {
     timeline = timeline_from_text(text, transcript);
     duration = timeline.segments.back().end;
@@ -105,11 +121,7 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
   }
   if (low_confidence) *low_confidence = timeline.low_confidence;
 
-  SynthesisOptions synthesis;
-  synthesis.fps = resources.fps();
-  SynthesisResult result = synthesize(timeline, resources.model(), synthesis);
-  Animation animation{std::move(timeline), std::move(result.weights), std::move(result.lip), duration};
-  return export_bytes(animation, format, export_options);
+  return export_bytes(animation_of(std::move(timeline), duration, resources), format, export_options);
 }
 
 std::filesystem::path hash_file_of(const std::filesystem::path& output) {

@@ -33,8 +33,8 @@ std::filesystem::path resolved(const std::string& path, const std::filesystem::p
 // checked here; a missing or unreadable audio file is found when the line runs.
 std::optional<std::string> line_problem(const BatchLine& line, bool has_text) {
   if (line.output.empty()) return "no output: give the output file";
-  if (!has_text && line.text_file.empty())
-    return line.audio.empty() ? "no audio and no text: give text or text_file" : "empty text: give text or text_file";
+  // Audio without text is recognised (the phones from the voice alone).
+  if (!has_text && line.text_file.empty() && line.audio.empty()) return "no audio and no text: give audio, text or text_file";
   if (has_text && !line.text_file.empty()) return "both text and text_file: give one";
   if (line.lang != "en" && line.lang != "ja" && line.lang != "auto")
     return "unknown language '" + line.lang + "'; give en, ja or auto";
@@ -181,13 +181,10 @@ Manifest read_folder(const std::filesystem::path& folder, const std::filesystem:
   int line_number = 0;
   for (const auto& audio : audio_files) {
     ++line_number;
+    // Without its .txt, a file's phones are recognised from the voice alone.
     std::filesystem::path transcript = std::filesystem::path(audio).replace_extension(".txt");
-    if (!std::filesystem::exists(transcript)) {
-      builder.invalid(line_number, audio.string(), "no transcript: " + transcript.filename().string() + " is missing");
-      continue;
-    }
     builder.add(line_number, {{"audio", audio.string()},
-                              {"text_file", transcript.string()},
+                              {"text_file", std::filesystem::exists(transcript) ? transcript.string() : ""},
                               {"output", (outputs / audio.stem()).string() + ".json"}});
   }
   Manifest manifest = builder.take();

@@ -83,7 +83,8 @@ class ProgressLine {
   int shown_ = -1;
 };
 
-// A warning on stderr: "vocalip: warning: ..." or, with json, {"event":"warning","warning":"..."}.
-void warn(const std::string& warning, bool json);
+// A warning on stderr: "vocalip: warning: ..." or, with json, {"event":"warning","warning":"..."}; kind "note"
+// for a remark that is no warning.
+void warn(const std::string& warning, bool json, const std::string& kind = "warning");
 
 }  // namespace vocalip::cli

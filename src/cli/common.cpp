@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "align/aligner.h"
+#include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
@@ -26,7 +27,7 @@ constexpr double kProgressFromSeconds = 30;
 
 std::string utterance_text(const UtteranceInput& input) {
   if (input.text_file.empty()) {
-    if (input.text.empty()) throw Error("no transcript: give --text \"...\" or --text-file FILE (or --labels FILE)");
+    if (input.text.empty()) throw Error("no transcript and no audio: give the audio, --text \"...\" or --text-file FILE (or --labels FILE)");
     return input.text;
   }
   return limits::read_limited_file(input.text_file, limits::kTranscriptBytes, "text file");
@@ -69,11 +70,11 @@ void ProgressLine::operator()(double done) {
     std::cerr << "\rvocalip: " << what_ << " " << percent << "%" << std::flush;
 }
 
-void warn(const std::string& warning, bool json) {
+void warn(const std::string& warning, bool json, const std::string& kind) {
   if (json)
-    std::cerr << nlohmann::ordered_json{{"event", "warning"}, {"warning", warning}}.dump() << "\n" << std::flush;
+    std::cerr << nlohmann::ordered_json{{"event", kind}, {kind, warning}}.dump() << "\n" << std::flush;
   else
-    std::cerr << "vocalip: warning: " << warning << "\n";
+    std::cerr << "vocalip: " << kind << ": " << warning << "\n";
 }
 
 void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_labels) {
@@ -101,6 +102,18 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
   if (!input.labels.empty()) {
     utterance.timeline = read_labels(input.labels);
     utterance.duration = std::max(utterance.timeline.segments.back().end, audio ? audio->duration() : 0.0);
+    return utterance;
+  }
+  if (audio && input.text.empty() && input.text_file.empty()) {
+    // No transcript: the phones are recognised from the voice (English phones, whatever --lang says).
+    if (!input.quiet)
+      warn("no transcript, so the phones are recognised from the voice alone; a transcript (--text, --text-file) gives "
+           "better lips",
+           input.json_progress, "note");
+    utterance.duration = audio->duration();
+    ProgressLine progress("recognising", !input.quiet && (input.json_progress || audio->duration() > kProgressFromSeconds),
+                          input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
+    utterance.timeline = recognise_phones(*audio, {}, std::ref(progress));
     return utterance;
   }
   std::string text = utterance_text(input);

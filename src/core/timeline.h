@@ -25,6 +25,8 @@ struct Timeline {
   // whether it is too low to trust; 0 and false for timelines that did not come from audio.
   double confidence = 0;
   bool low_confidence = false;
+  // The phones were recognised from the voice alone (no transcript): English phones, words empty.
+  bool recognised = false;
 };
 
 inline constexpr const char* kPause = "sil";

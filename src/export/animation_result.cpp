@@ -65,6 +65,7 @@ std::string write_animation_json(const Animation& animation) {
                         {"group", lip_group(timeline, i)}});
   }
   document["phonemes"] = std::move(phonemes);
+  if (timeline.recognised) document["recognised"] = true;  // no transcript: the phones came from the voice alone
   return document.dump() + "\n";
 }
 

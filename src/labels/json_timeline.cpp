@@ -85,6 +85,10 @@ void read_confidence(const Json& document, Timeline& timeline) {
     if (!document["low_confidence"].is_boolean()) throw Error("JSON timeline: \"low_confidence\" must be true or false");
     timeline.low_confidence = document["low_confidence"].get<bool>();
   }
+  if (document.contains("recognised")) {
+    if (!document["recognised"].is_boolean()) throw Error("JSON timeline: \"recognised\" must be true or false");
+    timeline.recognised = document["recognised"].get<bool>();
+  }
 }
 
 void check_duration(const Json& document, const Timeline& timeline) {
@@ -134,6 +138,7 @@ std::string write_json_timeline(const Timeline& timeline) {
                    {"confidence", std::round(timeline.confidence * 1e4) / 1e4},
                    {"low_confidence", timeline.low_confidence},
                    {"phonemes", std::move(phonemes)}};
+  if (timeline.recognised) document["recognised"] = true;  // no transcript: the phones came from the voice alone
   // Invalid UTF-8 in a word (from a foreign label file) is replaced, not a reason to fail the whole output.
   return document.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

@@ -30,6 +30,17 @@ std::vector<BlendTarget> checked_targets(const UnitModel& model, const std::vect
   return targets;
 }
 
+// A recognised timeline of no vowel (silence, noise, a breath: nothing was spoken) is the mouth at rest, not an
+// error: without a transcript nobody claimed there was speech.
+bool at_rest(const Timeline& timeline) {
+  if (!timeline.recognised || timeline.segments.empty()) return false;
+  const PhoneSet& set = phone_set(timeline.language);
+  return std::none_of(timeline.segments.begin(), timeline.segments.end(), [&](const PhoneSegment& s) {
+    auto phone = set.find(s.phone);
+    return phone && phone->kind == PhoneKind::Vowel;
+  });
+}
+
 }  // namespace
 
 SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, const SynthesisOptions& options) {
@@ -40,6 +51,17 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   }
   SynthesisResult result;
   result.targets = checked_targets(model, options.extra_targets);
+  if (at_rest(timeline)) {
+    const double duration = timeline.segments.back().end;
+    const size_t frames = static_cast<size_t>(std::floor(duration * options.fps + 1e-9)) + 1;
+    result.motion.trajectory = {0, kLipMotionRate, std::vector<LipSample>(static_cast<size_t>(duration * kLipMotionRate) + 1)};
+    result.weights.fps = options.fps;
+    for (const BlendTarget& t : result.targets) result.weights.targets.push_back(t.name);
+    result.weights.weights.assign(result.targets.size(), std::vector<double>(frames, 0.0));
+    result.lip = resample(result.motion.trajectory, options.fps, frames);
+    result.reproduction = reproduce_lips(result.weights, result.targets);
+    return result;
+  }
   result.motion = estimate_lip_motion(timeline, model, options.motion);
   const double duration = timeline.segments.back().end;
   BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(timeline, model), result.targets,

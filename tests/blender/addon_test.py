@@ -277,6 +277,22 @@ class AddonTest(unittest.TestCase):
         cancelled.cancel()
         self.assertFalse(os.path.exists(folder))
 
+    def test_without_text_the_phones_are_recognised_from_the_voice(self):
+        obj = mesh_with_shape_keys(["A", "I", "U", "E", "O"])
+        self.line_from_file()
+        self.scene.vocalip.text_source = "NONE"
+        result, error = run_operator()
+        self.assertEqual(result, {"FINISHED"}, error)
+        self.assertIn("the phones are recognised from the voice alone", self.scene.vocalip.message)
+        self.assertFalse(self.scene.vocalip.message_is_error)
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "weights.json")
+            subprocess.run([VOCALIP, "animate", WAV, "--fps", str(FPS), "-q", "-o", out], check=True)
+            with open(out, encoding="utf-8") as file:
+                reference = json.load(file)
+        self.assertTrue(reference["recognised"])
+        self.assert_follows(obj, reference, 1, {t: t.upper() for t in "aiueo"})
+
     def test_the_addon_is_the_cli_version(self):
         import vocalip_blender
         version = subprocess.run([VOCALIP, "--version"], capture_output=True, text=True, check=True).stdout.split()[-1]

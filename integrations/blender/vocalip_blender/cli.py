@@ -79,8 +79,8 @@ class Run:
             if isinstance(event, dict) and event.get("event") == "progress":
                 self.stage = str(event.get("stage", ""))
                 self.progress = float(event.get("done", 0))
-            elif isinstance(event, dict) and event.get("event") == "warning":
-                self.warnings.append(str(event.get("warning", "")))
+            elif isinstance(event, dict) and event.get("event") in ("warning", "note"):
+                self.warnings.append(str(event.get(event["event"], "")))
             else:
                 # vocalip's errors are one line: "vocalip: what is wrong; what to do".
                 self._errors.append(line.removeprefix("vocalip: "))

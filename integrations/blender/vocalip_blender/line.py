@@ -74,7 +74,9 @@ def sound_of(scene, settings):
 
 
 def text_of(settings):
-    """(text, text file): what is said, typed or in a text block, or a file for vocalip to read."""
+    """(text, text file): what is said, typed or in a text block, or a file for vocalip to read; neither for none."""
+    if settings.text_source == "NONE":
+        return None, None
     if settings.text_source == "TEXT_BLOCK":
         if settings.text_block is None:
             raise VocalipError("no text block picked: pick the text block that holds what is said")

@@ -35,8 +35,11 @@ class VOCALIP_PT_lip_sync(bpy.types.Panel):
 
         column = layout.column(align=True)
         column.row(align=True).prop(settings, "text_source", expand=True)
-        field = {"FIELD": "text", "TEXT_BLOCK": "text_block", "FILE": "text_file"}[settings.text_source]
-        column.prop(settings, field, text="")
+        field = {"FIELD": "text", "TEXT_BLOCK": "text_block", "FILE": "text_file"}.get(settings.text_source)
+        if field:
+            column.prop(settings, field, text="")
+        else:
+            column.label(text="Phones recognised from the voice", icon="INFO")
         row = layout.row()
         row.label(text="Language")
         row.prop(settings, "language", text="")

@@ -26,7 +26,8 @@ class VocalipLine(bpy.types.PropertyGroup):
     text_source: bpy.props.EnumProperty(
         name="Text", items=[("FIELD", "Typed", "The text typed here"),
                             ("TEXT_BLOCK", "Text block", "A text block of this .blend"),
-                            ("FILE", "File", "A UTF-8 text file")])
+                            ("FILE", "File", "A UTF-8 text file"),
+                            ("NONE", "None", "No text: the phones are recognised from the voice alone (less accurate)")])
     text: bpy.props.StringProperty(name="Text", description="What is said in the sound")
     text_block: bpy.props.PointerProperty(name="Text block", type=bpy.types.Text)
     text_file: bpy.props.StringProperty(name="Text file", subtype="FILE_PATH")

@@ -1,0 +1,22 @@
+#pragma once
+// Voice-only estimates for the synthesis accuracy benchmark (--voice-only): the lips vocalip gives from an
+// utterance's audio alone, offline (recognised phones, then synthesis, as `vocalip animate AUDIO` without text)
+// and live (`vocalip stream` without text: 100 ms pieces, the stream's look-ahead).
+#include <filesystem>
+
+#include "core/timeline.h"
+#include "model/unit_model.h"
+#include "synth/synthesize.h"
+#include "synthesis_methods.h"
+
+namespace vocalip::bench {
+
+// The phones recognised from the audio file, kept as JSON labels in cache_file if it is not empty (and read from
+// it when it exists).
+Timeline recognised_timeline(const std::filesystem::path& audio_file, const std::filesystem::path& cache_file);
+
+// The live stream's frames without text: trajectory = the frames' lip estimate, shown = sum K_n w_n of their weights.
+Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,
+                          double lookahead);
+
+}  // namespace vocalip::bench

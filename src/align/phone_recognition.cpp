@@ -1,0 +1,49 @@
+#include "align/phone_recognition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "align/streaming_recogniser.h"
+#include "core/error.h"
+
+namespace vocalip {
+
+Timeline recognise_phones(const Audio& input, const AlignerOptions& options, const Progress& progress) {
+  if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
+  const Audio audio = input.sample_rate == kAlignSampleRate ? input : to_mono_resampled(input.samples, 1, input.sample_rate);
+  StreamingRecogniser recogniser(options);
+  // One second at a time, committing as it goes, as a live stream would: long recognition utterances restart at
+  // pauses, which keeps the hypothesis's traceback (and so the time per second of audio) bounded.
+  constexpr size_t kPiece = kAlignSampleRate;
+  std::vector<std::int16_t> pcm;
+  for (size_t start = 0; start < audio.samples.size(); start += kPiece) {
+    const size_t end = std::min(audio.samples.size(), start + kPiece);
+    pcm.resize(end - start);
+    for (size_t i = start; i < end; ++i)
+      pcm[i - start] = std::int16_t(std::lround(std::clamp(audio.samples[i], -1.0f, 1.0f) * 32767));
+    recogniser.push(pcm);
+    recogniser.commit(recogniser.scored_until());
+    if (progress) progress(double(end) / double(audio.samples.size()) * 0.99);
+  }
+  recogniser.finish();
+  Timeline timeline;
+  timeline.recognised = true;
+  const double duration = audio.duration();
+  // The last frame's analysis window reaches past the end of the audio: the timeline ends where the audio does.
+  for (PhoneSegment& s : recogniser.phones(0).segments)
+    if (s.start < duration) timeline.segments.push_back({s.start, std::min(s.end, duration), s.phone, ""});
+  if (timeline.segments.empty()) timeline.segments.push_back({0, duration, kPause, ""});
+  timeline.segments.front().start = 0;
+  if (timeline.segments.back().end < duration) {
+    if (timeline.segments.back().phone == kPause)
+      timeline.segments.back().end = duration;
+    else
+      timeline.segments.push_back({timeline.segments.back().end, duration, kPause, ""});
+  }
+  if (progress) progress(1.0);
+  return timeline;
+}
+
+}  // namespace vocalip
