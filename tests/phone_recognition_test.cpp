@@ -92,7 +92,7 @@ TEST(PhoneRecognition, FindsTheSpeechVowelsAndClosuresOfRealSentences) {
                closures = double(bilabials_found) / bilabials;
   std::printf("speech/pause agree on %.3f of frames; aligned vowel frames recognised as vowels %.3f; p/b/m found %.3f (%zu)\n",
               speech, vowels, closures, bilabials);
-  EXPECT_GE(speech, 0.88);    // measured 0.930 (12 sentences)
+  EXPECT_GE(speech, 0.88);    // measured 0.935 (12 sentences)
   EXPECT_GE(vowels, 0.70);    // 0.808
   EXPECT_GE(closures, 0.65);  // 0.792 of 24
 }

@@ -15,8 +15,11 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
   const Audio audio = input.sample_rate == kAlignSampleRate ? input : to_mono_resampled(input.samples, 1, input.sample_rate);
   StreamingRecogniser recogniser(options);
   // One second at a time, committing as it goes, as a live stream would: long recognition utterances restart at
-  // pauses, which keeps the hypothesis's traceback (and so the time per second of audio) bounded.
+  // pauses, which keeps the hypothesis's traceback (and so the time per second of audio) bounded. Phones are fixed
+  // a second behind the audio, with that much right context (on GRID's held-out sentences vowels agree with the
+  // forced alignment on 81.8 % of frames so, 80.8 % fixed at the edge; more lag changes nothing).
   constexpr size_t kPiece = kAlignSampleRate;
+  constexpr double kDecisionLagSeconds = 1.0;
   std::vector<std::int16_t> pcm;
   for (size_t start = 0; start < audio.samples.size(); start += kPiece) {
     const size_t end = std::min(audio.samples.size(), start + kPiece);
@@ -24,7 +27,7 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
     for (size_t i = start; i < end; ++i)
       pcm[i - start] = std::int16_t(std::lround(std::clamp(audio.samples[i], -1.0f, 1.0f) * 32767));
     recogniser.push(pcm);
-    recogniser.commit(recogniser.scored_until());
+    recogniser.commit(recogniser.scored_until() - kDecisionLagSeconds);
     if (progress) progress(double(end) / double(audio.samples.size()) * 0.99);
   }
   recogniser.finish();
