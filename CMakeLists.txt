@@ -49,6 +49,8 @@ add_library(vocalip_lib STATIC ${VOCALIP_SOURCES} ${CMAKE_BINARY_DIR}/generated/
 set_target_properties(vocalip_lib PROPERTIES OUTPUT_NAME vocalip POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vocalip_lib PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS})
 target_compile_options(vocalip_lib PRIVATE -Wall -Wextra)
+# The senone scorer rounds every step of a Gaussian density as PocketSphinx does: no fused multiply-add.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/align/senone_scorer.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_definitions(vocalip_lib PRIVATE
   VOCALIP_POCKETSPHINX_MODEL_DIR="${VOCALIP_POCKETSPHINX_MODEL_DIR}"
   VOCALIP_MECAB_DIC_DIR="${VOCALIP_MECAB_DIC_DIR}"

@@ -41,3 +41,7 @@ if(NODE_PROGRAM)
     set_tests_properties(browser_${browser_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
 endif()
+
+# The senone scorer's test compares with PocketSphinx's own scoring, so it uses PocketSphinx directly.
+target_include_directories(senone_scorer_test PRIVATE ${POCKETSPHINX_INCLUDE_DIRS})
+target_compile_definitions(senone_scorer_test PRIVATE VOCALIP_POCKETSPHINX_MODEL_DIR_FOR_TESTS="${VOCALIP_POCKETSPHINX_MODEL_DIR}/en-us")

@@ -1,13 +1,13 @@
 #include "align/acoustic_model.h"
 
 #include <pocketsphinx.h>
-#include <sphinxbase/bitvec.h>
-#include <sphinxbase/feat.h>
+#include <sphinxbase/agc.h>
 #include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/cmd_ln.h>
 #include <sphinxbase/cmn.h>
 #include <sphinxbase/err.h>
-#include <sphinxbase/logmath.h>
+#include <sphinxbase/fe.h>
+#include <sphinxbase/feat.h>
 
 #include <algorithm>
 #include <cctype>
@@ -16,31 +16,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
+#include <type_traits>
 
+#include "align/ptm_model_file.h"
+#include "align/senone_scorer.h"
 #include "audio/audio.h"
 #include "core/error.h"
 
-// PocketSphinx's acoustic-model object (acmod) is exported by libpocketsphinx but its header is not
-// installed. These are its 0.8/5prealpha signatures; acmod_t is only ever used through a pointer.
-extern "C" {
-typedef struct acmod_s acmod_t;
-acmod_t* acmod_init(cmd_ln_t* config, logmath_t* lmath, fe_t* fe, feat_t* fcb);
-void acmod_free(acmod_t* acmod);
-void acmod_start_stream(acmod_t* acmod);
-int acmod_start_utt(acmod_t* acmod);
-int acmod_end_utt(acmod_t* acmod);
-int acmod_set_grow(acmod_t* acmod, int grow_feat);
-int acmod_process_raw(acmod_t* acmod, int16 const** inout_raw, size_t* inout_n_samps, int full_utt);
-int16 const* acmod_score(acmod_t* acmod, int* inout_frame_idx);
-int acmod_process_feat(acmod_t* acmod, mfcc_t** feat);
-int acmod_advance(acmod_t* acmod);
-void acmod_clear_active(acmod_t* acmod);
-}
-
 namespace vocalip::align {
 namespace {
+
+static_assert(std::is_same_v<mfcc_t, float>, "the senone scorer takes PocketSphinx's features as floats");
 
 constexpr float kImpossible = std::numeric_limits<float>::infinity();
 constexpr int kWordPositions = 4;
@@ -58,55 +45,6 @@ void remember_errors(void*, err_lvl_t level, const char* format, ...) {
   while (!last_error.empty() && std::isspace(static_cast<unsigned char>(last_error.back()))) last_error.pop_back();
 }
 
-std::string model_file(const std::filesystem::path& dir, const char* name) {
-  auto path = dir / name;
-  if (!std::filesystem::exists(path))
-    throw Error("acoustic model file " + path.string() + " is missing; install pocketsphinx-en-us or set "
-                "VOCALIP_POCKETSPHINX_MODEL to the model directory");
-  return path.string();
-}
-
-std::string read_binary(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw Error("cannot read acoustic model file " + path.string());
-  return bytes;
-}
-
-// Little-endian reader over a model file with bounds checks (the Debian model is little-endian, as x86).
-class Reader {
- public:
-  Reader(std::string bytes, std::string name) : bytes_(std::move(bytes)), name_(std::move(name)) {}
-  template <typename T>
-  T take() {
-    need(sizeof(T));
-    T value;
-    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return value;
-  }
-  std::string take_string() {
-    auto end = bytes_.find('\0', pos_);
-    if (end == std::string::npos) fail();
-    std::string text = bytes_.substr(pos_, end - pos_);
-    pos_ = end + 1;
-    return text;
-  }
-  void skip(size_t n) { need(n), pos_ += n; }
-  void align4() { pos_ = (pos_ + 3) / 4 * 4; }
-  size_t find(std::string_view text) const { return bytes_.find(text, pos_); }
-  void seek(size_t pos) { pos_ = pos; }
-  [[noreturn]] void fail() const { throw Error("acoustic model file " + name_ + " is damaged or of an unknown format"); }
-
- private:
-  void need(size_t n) const {
-    if (pos_ + n > bytes_.size()) fail();
-  }
-  std::string bytes_;
-  std::string name_;
-  size_t pos_ = 0;
-};
-
 bool normalise(std::array<double, 4>& values) {
   double sum = 0;
   for (double v : values) sum += v;
@@ -118,22 +56,6 @@ bool normalise(std::array<double, 4>& values) {
 float cost_of(double probability) {
   return probability > 0 ? float(-std::log(probability) / kScoreUnitNats) : kImpossible;
 }
-
-// The leading members of PocketSphinx 5prealpha's struct acmod_s, up to its bit vector of senones to score
-// (see AcousticModel::can_select_senones).
-struct AcmodLayout {
-  cmd_ln_t* config;
-  logmath_t* logmath;
-  void* strings;
-  fe_t* fe;
-  feat_t* fcb;
-  void* mdef;
-  void* tmat;
-  void* mgau;
-  void* mllr;
-  int16* senone_scores;
-  bitvec_t* active_senones;
-};
 
 }  // namespace
 
@@ -154,8 +76,13 @@ const std::string& last_pocketsphinx_error() { return last_error; }
 
 struct AcousticModel::Pocketsphinx {
   cmd_ln_t* config = nullptr;
-  logmath_t* logmath = nullptr;
-  acmod_t* acmod = nullptr;
+  fe_t* fe = nullptr;     // front end: samples to cepstra
+  feat_t* fcb = nullptr;  // cepstra to feature streams (mean normalisation, deltas)
+  // score(): the cepstra and feature frames of one stretch, grown as needed.
+  mfcc_t** cepstra = nullptr;
+  int cepstra_rows = 0;
+  mfcc_t*** utterance_features = nullptr;
+  int feature_rows = 0;
   // Live scoring (start_live): one cepstrum at a time from the front end, its feature frames, and whether the
   // stream has had its first cepstrum (the feature computation's start of utterance).
   mfcc_t** cepstrum = nullptr;
@@ -165,63 +92,61 @@ struct AcousticModel::Pocketsphinx {
   ~Pocketsphinx() {
     if (features) feat_array_free(features);
     if (cepstrum) ckd_free_2d(cepstrum);
-    if (acmod) acmod_free(acmod);
-    if (logmath) logmath_free(logmath);
+    if (utterance_features) feat_array_free(utterance_features);
+    if (cepstra) ckd_free_2d(cepstra);
+    if (fcb) feat_free(fcb);
+    if (fe) fe_free(fe);
     if (config) cmd_ln_free_r(config);
   }
 };
 
 AcousticModel::AcousticModel(const std::filesystem::path& dir) {
   capture_pocketsphinx_log();
-  read_model_definition(model_file(dir, "mdef"));
-  start_pocketsphinx(dir, false);
-  read_transition_matrices(model_file(dir, "transition_matrices"));
-  select_senones_ = can_select_senones();
-  if (!select_senones_) start_pocketsphinx(dir, true);
+  read_model_definition(dir);
+  start_pocketsphinx(dir);
+  read_transition_matrices(dir);
+  const auto& config = pocketsphinx_->config;
+  const double log_base = cmd_ln_float_r(config, "-logbase");
+  scorer_ = std::make_unique<SenoneScorer>(read_ptm_model(dir, log_base, float(cmd_ln_float_r(config, "-varfloor"))),
+                                           senone_codebook_, int(cmd_ln_int_r(config, "-topn")), log_base);
+  if (scorer_->stream_count() != feat_dimension1(pocketsphinx_->fcb))
+    throw Error("acoustic model in " + dir.string() + ": its feature streams do not match feat.params");
+  for (int s = 0; s < scorer_->stream_count(); ++s)
+    if (scorer_->stream_dims()[size_t(s)] != int(feat_dimension2(pocketsphinx_->fcb, s)))
+      throw Error("acoustic model in " + dir.string() + ": its feature streams do not match feat.params");
+  costs_.assign(size_t(senone_count_), 0);
 }
 
-void AcousticModel::start_pocketsphinx(const std::filesystem::path& dir, bool all_senones) {
+// PocketSphinx's feature computation, made as its acmod_init makes it (acmod_init_feat), from the model's
+// feat.params over PocketSphinx's defaults; the scores are computed here (SenoneScorer), from the model files.
+void AcousticModel::start_pocketsphinx(const std::filesystem::path& dir) {
   pocketsphinx_ = std::make_unique<Pocketsphinx>();
   auto& ps = *pocketsphinx_;
-  ps.config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", dir.c_str(), "-compallsen", all_senones ? "yes" : "no",
+  ps.config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", dir.c_str(),
                           // Every frame must stay in place: PocketSphinx's voice activity detection would drop
                           // the pauses, and with them the time axis.
                           "-remove_silence", "no", nullptr);
   if (!ps.config) throw Error("internal: PocketSphinx rejected the aligner's configuration");
-  // What ps_init would fill in: acmod reads the model's files from these computed settings.
-  const std::pair<const char*, const char*> files[] = {{"_mdef", "mdef"}, {"_mean", "means"}, {"_var", "variances"},
-                                                       {"_sendump", "sendump"}, {"_featparams", "feat.params"},
-                                                       {"_tmat", "transition_matrices"}};
-  for (const auto& [setting, file] : files) cmd_ln_set_str_extra_r(ps.config, setting, model_file(dir, file).c_str());
-  if (!cmd_ln_parse_file_r(ps.config, ps_args(), model_file(dir, "feat.params").c_str(), FALSE))
+  read_model_file(dir, "feat.params");  // a clear error if it is missing
+  if (!cmd_ln_parse_file_r(ps.config, ps_args(), (dir / "feat.params").c_str(), FALSE))
     throw Error("cannot read " + (dir / "feat.params").string());
-  ps.logmath = logmath_init(cmd_ln_float_r(ps.config, "-logbase"), 0, FALSE);
-  ps.acmod = ps.logmath ? acmod_init(ps.config, ps.logmath, nullptr, nullptr) : nullptr;
-  if (!ps.acmod) throw Error("cannot load the acoustic model in " + dir.string() + " (" + last_pocketsphinx_error() + ")");
-  acmod_set_grow(ps.acmod, TRUE);
   if (cmd_ln_int_r(ps.config, "-frate") != int(std::lround(1 / kFrameSeconds)))
     throw Error("acoustic model in " + dir.string() + " does not use 100 frames per second");
+  if (cmd_ln_str_r(ps.config, "-lda")) throw Error("acoustic model in " + dir.string() + ": LDA features are not supported");
   window_centre_offset_ = cmd_ln_float_r(ps.config, "-wlen") / 2;
-}
-
-// Scoring only the senones the search needs is several times faster than scoring all of them, but
-// PocketSphinx has no public way to name them: acmod keeps them in a bit vector that its internal
-// acmod_activate_hmm() fills. The aligner sets that vector itself, after checking on a short probe
-// utterance that the members around it are where PocketSphinx 5prealpha puts them: the configuration and
-// log-math objects it was given, and the score array acmod_score() returns. If the check fails (another
-// PocketSphinx build), all senones are scored: slower, same result.
-bool AcousticModel::can_select_senones() {
-  acmod_t* acmod = pocketsphinx_->acmod;
-  const auto* layout = reinterpret_cast<const AcmodLayout*>(acmod);
-  if (layout->config != pocketsphinx_->config || layout->logmath != pocketsphinx_->logmath) return false;
-  std::vector<int16> tone(kAlignSampleRate / 2);  // PocketSphinx makes no frames of inputs of 0.1 s or less
-  for (size_t i = 0; i < tone.size(); ++i) tone[i] = int16(1000 * std::sin(double(i) * 0.17));
-  const int16* data = tone.data();
-  size_t left = tone.size();
-  if (acmod_start_utt(acmod) < 0 || acmod_process_raw(acmod, &data, &left, TRUE) <= 0) return false;
-  acmod_end_utt(acmod);
-  acmod_clear_active(acmod);
-  return acmod_score(acmod, nullptr) == layout->senone_scores && layout->active_senones != nullptr;
+  ps.fe = fe_init_auto_r(ps.config);
+  if (ps.fe)
+    ps.fcb = feat_init(cmd_ln_str_r(ps.config, "-feat"), cmn_type_from_str(cmd_ln_str_r(ps.config, "-cmn")),
+                       cmd_ln_boolean_r(ps.config, "-varnorm"), agc_type_from_str(cmd_ln_str_r(ps.config, "-agc")), 1,
+                       cmd_ln_int_r(ps.config, "-ceplen"));
+  if (!ps.fcb || fe_get_output_size(ps.fe) != feat_cepsize(ps.fcb))
+    throw Error("cannot set up PocketSphinx's features for the model in " + dir.string() + " (" +
+                last_pocketsphinx_error() + ")");
+  if (const char* streams = cmd_ln_str_r(ps.config, "-svspec")) {
+    int32** subvectors = parse_subvecs(streams);  // feat_set_subvecs owns them
+    if (!subvectors || feat_set_subvecs(ps.fcb, subvectors) < 0)
+      throw Error("acoustic model in " + dir.string() + ": bad -svspec in feat.params");
+  }
 }
 
 AcousticModel::~AcousticModel() = default;
@@ -229,8 +154,8 @@ AcousticModel::~AcousticModel() = default;
 // The binary model definition ("BMDF", written by sphinxtrain; its layout is described in its own header):
 // counts, phone names, a context tree (word position -> base -> left -> right -> phone id), per phone its
 // senone sequence and transition matrix, and the senone sequences (preceded by their total length).
-void AcousticModel::read_model_definition(const std::filesystem::path& path) {
-  Reader in(read_binary(path), path.string());
+void AcousticModel::read_model_definition(const std::filesystem::path& dir) {
+  ModelFileReader in(read_model_file(dir, "mdef"), (dir / "mdef").string());
   if (in.take<std::int32_t>() != 0x46444d42 /* "BMDF" */ || in.take<std::int32_t>() != 1) in.fail();
   in.skip(size_t(in.take<std::int32_t>()));  // format description text
   const int ciphones = in.take<std::int32_t>(), phones = in.take<std::int32_t>();
@@ -251,14 +176,18 @@ void AcousticModel::read_model_definition(const std::filesystem::path& path) {
   phone_senone_sequence_.resize(size_t(phones));
   phone_transition_matrix_.resize(size_t(phones));
   filler_.resize(size_t(ciphones));
+  std::vector<int> phone_base(static_cast<size_t>(phones));
   for (int p = 0; p < phones; ++p) {
     phone_senone_sequence_[p] = in.take<std::int32_t>();
     phone_transition_matrix_[p] = in.take<std::int32_t>();
-    const auto filler = in.take<std::uint8_t>();
-    in.skip(3);
-    if (p < ciphones) filler_[p] = filler != 0;
+    // Context-independent phones: filler flag and 3 reserved bytes; triphones: word position and the base,
+    // left and right phones.
+    const auto filler_or_position = in.take<std::uint8_t>(), base = in.take<std::uint8_t>();
+    in.skip(2);
+    if (p < ciphones) filler_[p] = filler_or_position != 0;
+    phone_base[size_t(p)] = p < ciphones ? p : base;
     if (phone_senone_sequence_[p] < 0 || phone_senone_sequence_[p] >= sequences ||
-        phone_transition_matrix_[p] < 0 || phone_transition_matrix_[p] >= matrices)
+        phone_transition_matrix_[p] < 0 || phone_transition_matrix_[p] >= matrices || phone_base[size_t(p)] >= ciphones)
       in.fail();
   }
   if (in.take<std::int32_t>() != sequences * 3) in.fail();
@@ -267,17 +196,24 @@ void AcousticModel::read_model_definition(const std::filesystem::path& path) {
     senone = in.take<std::uint16_t>();
     if (senone >= senone_count_) in.fail();
   }
+  // Each senone's Gaussian codebook is that of its base phone (PTM), the first phone using it, as
+  // bin_mdef_read's sen2cimap.
+  senone_codebook_.assign(size_t(senone_count_), -1);
+  for (int p = 0; p < phones; ++p)
+    for (size_t s = 0; s < 3; ++s) {
+      int& codebook = senone_codebook_[senone_sequences_[size_t(phone_senone_sequence_[p]) * 3 + s]];
+      if (codebook < 0) codebook = phone_base[size_t(p)];
+    }
+  for (int& codebook : senone_codebook_)
+    if (codebook < 0) codebook = 0;  // a senone no phone uses: never asked for
   transition_costs_.resize(size_t(matrices));
 }
 
 // Transition matrices (sphinxtrain "s3" binary): text header up to "endhdr\n", a byte-order word, the
 // dimensions, then counts per matrix row; normalised and floored here as PocketSphinx does (-tmatfloor).
-void AcousticModel::read_transition_matrices(const std::filesystem::path& path) {
-  Reader in(read_binary(path), path.string());
-  const auto header_end = in.find("endhdr\n");
-  if (header_end == std::string::npos) in.fail();
-  in.seek(header_end + 7);
-  if (in.take<std::uint32_t>() != 0x11223344) in.fail();
+void AcousticModel::read_transition_matrices(const std::filesystem::path& dir) {
+  ModelFileReader in(read_model_file(dir, "transition_matrices"), (dir / "transition_matrices").string());
+  in.skip_s3_header();
   const int matrices = in.take<std::int32_t>(), rows = in.take<std::int32_t>(), columns = in.take<std::int32_t>();
   if (matrices != int(transition_costs_.size()) || rows != 3 || columns != 4 || in.take<std::int32_t>() != 3 * 4 * matrices)
     in.fail();
@@ -337,54 +273,57 @@ PhoneHmm AcousticModel::hmm(int base, int left, int right, WordPosition position
   return hmm_of(phone >= 0 ? phone : base);
 }
 
+void AcousticModel::score_frame(const float* const* feature, const std::function<const std::vector<int>&()>& wanted,
+                                const std::function<void(const std::int16_t*)>& on_frame) {
+  scorer_->score(feature, wanted(), costs_.data());
+  on_frame(costs_.data());
+}
+
 int AcousticModel::score(std::span<const float> samples, const std::function<const std::vector<int>&()>& wanted,
                          const std::function<void(const std::int16_t*)>& on_frame) {
   std::vector<int16> pcm(samples.size());
   std::transform(samples.begin(), samples.end(), pcm.begin(),
                  [](float s) { return int16(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
-  acmod_t* acmod = pocketsphinx_->acmod;
-  // Every stretch is a stream of its own, as ps_decode_raw() makes each file. acmod_start_utt() alone keeps
-  // the front end's noise estimate (5prealpha's -remove_noise, on by default, tracks the noise floor of each
-  // filter band across the utterances of a stream and subtracts it): the features, and so the alignment,
-  // would depend on the audio scored before (the last utterance, or the probe tone of can_select_senones).
-  // Starting the stream resets it, so the estimate starts from this stretch's own first frame.
-  acmod_start_stream(acmod);
-  if (acmod_start_utt(acmod) < 0) throw Error("internal: PocketSphinx could not start an utterance");
+  auto& ps = *pocketsphinx_;
+  // As PocketSphinx's acmod does for a whole utterance (acmod_process_full_raw), every stretch a stream of its
+  // own, as ps_decode_raw() makes each file: fe_start_stream() resets the front end's noise estimate
+  // (5prealpha's -remove_noise tracks the noise floor of each filter band across the utterances of a stream),
+  // so the features do not depend on the audio scored before. Then all the cepstra, and the features with the
+  // cepstral mean of the whole stretch.
+  fe_start_stream(ps.fe);
+  fe_start_utt(ps.fe);
+  scorer_->reset();
   const int16* data = pcm.data();
   size_t left = pcm.size();
-  int frames = 0;
-  while (left > 0) {
-    const int processed = acmod_process_raw(acmod, &data, &left, TRUE);
-    if (processed <= 0) break;
-    frames += processed;
+  int32 cepstra = 0;
+  fe_process_frames(ps.fe, nullptr, &left, nullptr, &cepstra, nullptr);  // how many there will be
+  if (ps.cepstra_rows < cepstra + 1) {
+    if (ps.cepstra) ckd_free_2d(ps.cepstra);
+    ps.cepstra_rows = cepstra + 1;
+    ps.cepstra = static_cast<mfcc_t**>(ckd_calloc_2d(size_t(ps.cepstra_rows), size_t(fe_get_output_size(ps.fe)), sizeof(mfcc_t)));
   }
-  acmod_end_utt(acmod);
-  bitvec_t* active = select_senones_ ? reinterpret_cast<const AcmodLayout*>(acmod)->active_senones : nullptr;
-  int scored = 0;
-  for (; scored < frames; ++scored) {
-    const std::vector<int>& senones = wanted();
-    if (active) {
-      acmod_clear_active(acmod);
-      for (int senone : senones) bitvec_set(active, senone);
-    }
-    const int16* scores = acmod_score(acmod, nullptr);
-    if (!scores) break;
-    on_frame(scores);
-    acmod_advance(acmod);
+  if (fe_process_frames(ps.fe, &data, &left, ps.cepstra, &cepstra, nullptr) < 0)
+    throw Error("internal: PocketSphinx's front end failed");
+  int32 tail = 0;
+  fe_end_utt(ps.fe, ps.cepstra[cepstra], &tail);
+  cepstra += tail;
+  if (cepstra <= 0) return 0;
+  if (ps.feature_rows < cepstra) {
+    if (ps.utterance_features) feat_array_free(ps.utterance_features);
+    ps.feature_rows = cepstra;
+    ps.utterance_features = feat_array_alloc(ps.fcb, ps.feature_rows);
   }
-  return scored;
+  const int frames = feat_s2mfc2feat_live(ps.fcb, ps.cepstra, &cepstra, TRUE, TRUE, ps.utterance_features);
+  for (int i = 0; i < frames; ++i) score_frame(ps.utterance_features[i], wanted, on_frame);
+  return frames;
 }
 
-// Live scoring drives PocketSphinx's front end (fe) and feature computation (feat) itself, one 10 ms cepstrum at
-// a time, and hands each feature frame to acmod to score: acmod's own live path (acmod_process_raw) does not
-// say how many frames it has ready, and batches its work by the sizes of the pieces it is given, which the
-// running cepstral mean would then depend on.
+// Live scoring drives PocketSphinx's front end (fe) and feature computation (feat) one 10 ms cepstrum at a
+// time, so the running cepstral mean does not depend on how the audio is split into calls.
 void AcousticModel::start_live() {
   auto& ps = *pocketsphinx_;
-  const auto* layout = reinterpret_cast<const AcmodLayout*>(ps.acmod);
-  if (layout->config != ps.config) throw Error("internal: this PocketSphinx build cannot score live audio");
-  if (!ps.cepstrum) ps.cepstrum = static_cast<mfcc_t**>(ckd_calloc_2d(1, size_t(fe_get_output_size(layout->fe)), sizeof(mfcc_t)));
-  if (!ps.features) ps.features = feat_array_alloc(layout->fcb, kLiveFeatureFrames);
+  if (!ps.cepstrum) ps.cepstrum = static_cast<mfcc_t**>(ckd_calloc_2d(1, size_t(fe_get_output_size(ps.fe)), sizeof(mfcc_t)));
+  if (!ps.features) ps.features = feat_array_alloc(ps.fcb, kLiveFeatureFrames);
   if (ps.cepstral_mean_prior.empty()) {
     const char* prior = cmd_ln_str_r(ps.config, "-cmninit");
     for (const char* p = prior ? prior : ""; *p;) {
@@ -394,58 +333,39 @@ void AcousticModel::start_live() {
       p = *end == ',' ? end + 1 : end;
     }
   }
-  cmn_t* cmn = layout->fcb->cmn_struct;
+  cmn_t* cmn = ps.fcb->cmn_struct;
   if (int(ps.cepstral_mean_prior.size()) != cmn->veclen) throw Error("internal: the acoustic model's -cmninit has the wrong length");
   for (int i = 0; i < cmn->veclen; ++i) {
     cmn->cmn_mean[i] = ps.cepstral_mean_prior[size_t(i)];
     cmn->sum[i] = ps.cepstral_mean_prior[size_t(i)] * kCepstralPriorFrames;
   }
   cmn->nframe = kCepstralPriorFrames;
-  acmod_set_grow(ps.acmod, FALSE);  // frames are scored as they come: a small ring buffer is enough
-  acmod_start_stream(ps.acmod);     // resets the front end's noise estimate, as score() does
-  if (acmod_start_utt(ps.acmod) < 0) throw Error("internal: PocketSphinx could not start an utterance");
+  fe_start_stream(ps.fe);  // resets the front end's noise estimate, as score() does
+  fe_start_utt(ps.fe);
+  scorer_->reset();
   ps.live_begun = false;
-}
-
-void AcousticModel::score_live_features(int count, const std::function<const std::vector<int>&()>& wanted,
-                                        const std::function<void(const std::int16_t*)>& on_frame) {
-  acmod_t* acmod = pocketsphinx_->acmod;
-  bitvec_t* active = select_senones_ ? reinterpret_cast<const AcmodLayout*>(acmod)->active_senones : nullptr;
-  for (int i = 0; i < count; ++i) {
-    if (acmod_process_feat(acmod, pocketsphinx_->features[i]) != 1) throw Error("internal: PocketSphinx refused a feature frame");
-    const std::vector<int>& senones = wanted();
-    if (active) {
-      acmod_clear_active(acmod);
-      for (int senone : senones) bitvec_set(active, senone);
-    }
-    const int16* scores = acmod_score(acmod, nullptr);
-    if (!scores) throw Error("internal: PocketSphinx could not score a live frame");
-    on_frame(scores);
-    acmod_advance(acmod);
-  }
 }
 
 int AcousticModel::feed_live(std::span<const std::int16_t> samples, const std::function<const std::vector<int>&()>& wanted,
                              const std::function<void(const std::int16_t*)>& on_frame) {
   auto& ps = *pocketsphinx_;
-  const auto* layout = reinterpret_cast<const AcmodLayout*>(ps.acmod);
   const int16* data = samples.data();
   size_t left = samples.size();
   int scored = 0;
   while (left > 0) {
     int32 cepstra = 1;
     const size_t before = left;
-    if (fe_process_frames(layout->fe, &data, &left, ps.cepstrum, &cepstra, nullptr) < 0)
+    if (fe_process_frames(ps.fe, &data, &left, ps.cepstrum, &cepstra, nullptr) < 0)
       throw Error("internal: PocketSphinx's front end failed on live audio");
     if (cepstra == 0) {
       if (left == before) break;  // the rest waits in the front end for the next samples
       continue;
     }
     int32 consumed = 1;
-    const int frames = feat_s2mfc2feat_live(layout->fcb, ps.cepstrum, &consumed, !ps.live_begun, FALSE, ps.features);
-    cmn_live_update(layout->fcb->cmn_struct);
+    const int frames = feat_s2mfc2feat_live(ps.fcb, ps.cepstrum, &consumed, !ps.live_begun, FALSE, ps.features);
+    cmn_live_update(ps.fcb->cmn_struct);
     ps.live_begun = true;
-    score_live_features(frames, wanted, on_frame);
+    for (int i = 0; i < frames; ++i) score_frame(ps.features[i], wanted, on_frame);
     scored += frames;
   }
   return scored;
@@ -454,15 +374,13 @@ int AcousticModel::feed_live(std::span<const std::int16_t> samples, const std::f
 int AcousticModel::end_live(const std::function<const std::vector<int>&()>& wanted,
                             const std::function<void(const std::int16_t*)>& on_frame) {
   auto& ps = *pocketsphinx_;
-  const auto* layout = reinterpret_cast<const AcmodLayout*>(ps.acmod);
   int32 cepstra = 0;
-  fe_end_utt(layout->fe, ps.cepstrum[0], &cepstra);
+  fe_end_utt(ps.fe, ps.cepstrum[0], &cepstra);
   if (!ps.live_begun && cepstra == 0) return 0;  // too little audio for one frame
   // Without an earlier cepstrum, this one is the whole utterance: feat computes it in one block.
-  const int frames = feat_s2mfc2feat_live(layout->fcb, ps.cepstrum, &cepstra, !ps.live_begun, TRUE, ps.features);
+  const int frames = feat_s2mfc2feat_live(ps.fcb, ps.cepstrum, &cepstra, !ps.live_begun, TRUE, ps.features);
   ps.live_begun = true;
-  score_live_features(frames, wanted, on_frame);
-  acmod_end_utt(ps.acmod);
+  for (int i = 0; i < frames; ++i) score_frame(ps.features[i], wanted, on_frame);
   return frames;
 }
 

@@ -1,9 +1,10 @@
 #pragma once
 // Private to align/: the pocketsphinx-en-us acoustic model as the aligner needs it. PocketSphinx computes the
-// features and the senone scores (acmod); the model definition (which senones and transition matrix a
-// triphone uses) and the transition matrices are read here from the model files, so the aligner can run its
-// own Viterbi search over exactly the graph it builds (context-dependent phones across words, optional
-// pauses) without depending on PocketSphinx's internal structures.
+// features (its public fe and feat functions); the senone scores are computed here (SenoneScorer), only for
+// the senones the search asks for, as PocketSphinx computes them; the model definition (which senones and
+// transition matrix a triphone uses) and the transition matrices are read here from the model files, so the
+// aligner can run its own Viterbi search over exactly the graph it builds (context-dependent phones across
+// words, optional pauses) without depending on PocketSphinx's internal structures.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include <vector>
 
 namespace vocalip::align {
+
+class SenoneScorer;
 
 // Sphinx word positions of a phone, in the model's numbering.
 enum class WordPosition { Internal = 0, Begin = 1, End = 2, Single = 3 };
@@ -85,20 +88,20 @@ class AcousticModel {
 
  private:
   struct Pocketsphinx;
-  void start_pocketsphinx(const std::filesystem::path& dir, bool all_senones);
-  bool can_select_senones();
-  void score_live_features(int count, const std::function<const std::vector<int>&()>& wanted,
-                           const std::function<void(const std::int16_t*)>& on_frame);
-  void read_model_definition(const std::filesystem::path& path);
-  void read_transition_matrices(const std::filesystem::path& path);
+  void start_pocketsphinx(const std::filesystem::path& dir);
+  void score_frame(const float* const* feature, const std::function<const std::vector<int>&()>& wanted,
+                   const std::function<void(const std::int16_t*)>& on_frame);
+  void read_model_definition(const std::filesystem::path& dir);
+  void read_transition_matrices(const std::filesystem::path& dir);
   int find_phone(int base, int left, int right, WordPosition position) const;
   PhoneHmm hmm_of(int phone) const;
 
   std::unique_ptr<Pocketsphinx> pocketsphinx_;
+  std::unique_ptr<SenoneScorer> scorer_;
+  std::vector<std::int16_t> costs_;  // the costs handed to on_frame, indexed by senone
   int silence_id_ = -1;
   int senone_count_ = 0;
   int context_independent_senones_ = 0;
-  bool select_senones_ = false;  // PocketSphinx computes only the wanted senones (else all of them)
   int emitting_states_ = 0;
   double window_centre_offset_ = 0;
   std::map<std::string, int, std::less<>> phone_ids_;
@@ -112,6 +115,7 @@ class AcousticModel {
   std::vector<int> phone_senone_sequence_;  // per phone id
   std::vector<int> phone_transition_matrix_;
   std::vector<std::uint16_t> senone_sequences_;  // emitting_states_ senones per sequence
+  std::vector<int> senone_codebook_;             // per senone: its Gaussian codebook (base phone)
   std::vector<std::array<std::array<float, 4>, 3>> transition_costs_;  // [matrix][from state][to state]
 };
 
