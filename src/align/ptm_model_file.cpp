@@ -11,19 +11,27 @@
 namespace vocalip::align {
 namespace {
 
-// The Gaussian parameters of one file (means or variances): [codebook][stream][density][dimension].
+// The Gaussian parameters of one file (means or variances), [codebook][stream][density][dimension], left in
+// the file's bytes (read once, not copied: the model is loaded on every run).
 struct GaussianFile {
+  explicit GaussianFile(ModelFileReader reader) : in(std::move(reader)) {}
+  ModelFileReader in;
   int codebooks = 0, streams = 0, densities = 0;
   std::vector<int> stream_dims;
-  std::vector<float> values;
+  const char* data = nullptr;
+  float value(size_t i) const {
+    float v;
+    std::memcpy(&v, data + i * sizeof(float), sizeof v);
+    return v;
+  }
 };
 
 // Sphinxtrain's s3 Gaussian file: header, byte-order word, the counts, the stream lengths, the number of
 // floats to follow and the floats (then a checksum, not checked here).
 GaussianFile read_gaussians(const std::filesystem::path& dir, const char* name) {
-  ModelFileReader in(read_model_file(dir, name), (dir / name).string());
+  GaussianFile file(ModelFileReader(read_model_file(dir, name), (dir / name).string()));
+  auto& in = file.in;
   in.skip_s3_header();
-  GaussianFile file;
   file.codebooks = in.take<std::int32_t>();
   file.streams = in.take<std::int32_t>();
   file.densities = in.take<std::int32_t>();
@@ -38,8 +46,7 @@ GaussianFile read_gaussians(const std::filesystem::path& dir, const char* name) 
   }
   const size_t count = size_t(file.codebooks) * size_t(file.densities) * per_density;
   if (in.take<std::int32_t>() != std::int64_t(count)) in.fail();
-  file.values.resize(count);
-  std::memcpy(file.values.data(), in.take_bytes(count * sizeof(float)), count * sizeof(float));
+  file.data = in.take_bytes(count * sizeof(float));
   return file;
 }
 
@@ -61,8 +68,9 @@ void read_mixture_weights(const std::filesystem::path& dir, PtmModel& model) {
   if (rows != model.densities || columns <= 0) in.fail();
   model.senones = columns;
   const size_t count = model.stream_dims.size() * size_t(rows) * size_t(columns);
-  const auto* bytes = reinterpret_cast<const std::uint8_t*>(in.take_bytes(count));
-  model.mixture_costs.assign(bytes, bytes + count);
+  model.mixture_offset = in.position();
+  in.skip(count);
+  model.mixture_file = std::move(in).release();
 }
 
 }  // namespace
@@ -98,42 +106,48 @@ void ModelFileReader::skip_s3_header() {
 void ModelFileReader::fail() const { throw Error("acoustic model file " + name_ + " is damaged or of an unknown format"); }
 
 PtmModel read_ptm_model(const std::filesystem::path& dir, double log_base, float variance_floor) {
-  const GaussianFile means = read_gaussians(dir, "means");
-  GaussianFile variances = read_gaussians(dir, "variances");
-  if (means.codebooks != variances.codebooks || means.streams != variances.streams || means.densities != variances.densities ||
-      means.stream_dims != variances.stream_dims)
-    throw Error("acoustic model in " + dir.string() + ": means and variances differ in shape");
   PtmModel model;
-  model.codebooks = means.codebooks;
-  model.densities = means.densities;
-  model.stream_dims = means.stream_dims;
-  for (int dims : model.stream_dims) model.stream_offset.push_back(std::exchange(model.total_dims, model.total_dims + dims));
-  const size_t n = size_t(model.densities);
-  model.means.resize(means.values.size());
-  model.precisions.resize(means.values.size());
-  model.log_norms.resize(size_t(model.codebooks) * model.stream_dims.size() * n);
   // As gauden_dist_precompute (ms_gauden.c): the variance floored; per dimension, the log normaliser
   // log(1 / sqrt(2 pi var)) and the precision 1 / (2 var) converted to log units and truncated to integers,
   // the normalisers summed in float.
   const double inv_log_base = 1.0 / std::log(log_base);
+  {
+    const GaussianFile variances = read_gaussians(dir, "variances");
+    model.codebooks = variances.codebooks;
+    model.densities = variances.densities;
+    model.stream_dims = variances.stream_dims;
+    for (int dims : model.stream_dims) model.stream_offset.push_back(std::exchange(model.total_dims, model.total_dims + dims));
+    const size_t n = size_t(model.densities), streams = model.stream_dims.size();
+    model.precisions.resize(size_t(model.codebooks) * size_t(model.total_dims) * n);
+    model.log_norms.resize(size_t(model.codebooks) * streams * n);
+    size_t source = 0;
+    for (int cb = 0; cb < model.codebooks; ++cb)
+      for (size_t s = 0; s < streams; ++s) {
+        const size_t block = model.block(cb, int(s));
+        const int dims = model.stream_dims[s];
+        for (size_t g = 0; g < n; ++g) {
+          float norm = 0;
+          for (int d = 0; d < dims; ++d, ++source) {
+            const float var = std::max(variances.value(source), variance_floor);
+            norm += float(int(std::log(1.0 / std::sqrt(double(var) * 2.0 * M_PI)) * inv_log_base));
+            model.precisions[block + size_t(d) * n + g] = float(int(1.0 / (double(var) * 2.0) * inv_log_base));
+          }
+          model.log_norms[(size_t(cb) * streams + s) * n + g] = norm;
+        }
+      }
+  }
+  const GaussianFile means = read_gaussians(dir, "means");
+  if (means.codebooks != model.codebooks || means.densities != model.densities || means.stream_dims != model.stream_dims)
+    throw Error("acoustic model in " + dir.string() + ": means and variances differ in shape");
+  model.means.resize(model.precisions.size());
+  const size_t n = size_t(model.densities);
   size_t source = 0;
-  for (int cb = 0; cb < model.codebooks; ++cb) {
+  for (int cb = 0; cb < model.codebooks; ++cb)
     for (size_t s = 0; s < model.stream_dims.size(); ++s) {
       const size_t block = model.block(cb, int(s));
-      const int dims = model.stream_dims[s];
-      for (size_t g = 0; g < n; ++g, source += size_t(dims)) {
-        float norm = 0;
-        for (int d = 0; d < dims; ++d) {
-          float var = variances.values[source + size_t(d)];
-          if (var < variance_floor) var = variance_floor;
-          norm += float(int(std::log(1.0 / std::sqrt(double(var) * 2.0 * M_PI)) * inv_log_base));
-          model.precisions[block + size_t(d) * n + g] = float(int(1.0 / (double(var) * 2.0) * inv_log_base));
-          model.means[block + size_t(d) * n + g] = means.values[source + size_t(d)];
-        }
-        model.log_norms[(size_t(cb) * model.stream_dims.size() + s) * n + g] = norm;
-      }
+      for (size_t g = 0; g < n; ++g)
+        for (int d = 0; d < model.stream_dims[s]; ++d) model.means[block + size_t(d) * n + g] = means.value(source++);
     }
-  }
   read_mixture_weights(dir, model);
   return model;
 }

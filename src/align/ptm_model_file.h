@@ -34,6 +34,8 @@ class ModelFileReader {
     return bytes_.data() + pos_ - n;
   }
   void skip(size_t n) { take_bytes(n); }
+  size_t position() const { return pos_; }
+  std::string release() && { return std::move(bytes_); }
   void align4() { pos_ = (pos_ + 3) / 4 * 4; }
   // Skips a sphinxtrain "s3" text header (up to "endhdr\n") and checks the byte-order word after it.
   void skip_s3_header();
@@ -62,14 +64,17 @@ struct PtmModel {
   std::vector<float> precisions;
   // Per codebook, per stream, per density: log of the Gaussian's normalising factor, in log units.
   std::vector<float> log_norms;
-  // Negated quantised log mixture weights (sendump), [stream][density][senone], in score units.
-  std::vector<std::uint8_t> mixture_costs;
+  // Negated quantised log mixture weights (sendump), [stream][density][senone], in score units: the bytes
+  // of the file from mixture_offset (kept as read, not copied).
+  std::string mixture_file;
+  size_t mixture_offset = 0;
 
   size_t block(int codebook, int stream) const {
     return (size_t(codebook) * size_t(total_dims) + size_t(stream_offset[size_t(stream)])) * size_t(densities);
   }
   std::uint8_t mixture_cost(int stream, int density, int senone) const {
-    return mixture_costs[(size_t(stream) * size_t(densities) + size_t(density)) * size_t(senones) + size_t(senone)];
+    return std::uint8_t(
+        mixture_file[mixture_offset + (size_t(stream) * size_t(densities) + size_t(density)) * size_t(senones) + size_t(senone)]);
   }
 };
 
