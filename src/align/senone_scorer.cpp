@@ -3,6 +3,10 @@
 #include <sphinxbase/logmath.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstring>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -38,9 +42,21 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void log_densities(
   for (int g = 0; g < n; ++g) out[g] = std::int32_t(work[g]);
 }
 
-// Gaussians are scanned for the top N in groups of this many: a group whose best is no better than the
-// current N-th is skipped whole (most are, once the first few groups are in).
-constexpr int kGroup = 8;
+// The best of scores[j], scores[j + 16], scores[j + 32], ... for each j < 16 (n a multiple of 16): 16 of the
+// scores, so the N-th best of them is a lower bound of the N-th best of all.
+constexpr int kStrides = 16;
+__attribute__((target_clones("avx512f", "avx2", "default"))) void strided_best(const std::int32_t* scores, int n,
+                                                                               std::int32_t* best) {
+  for (int j = 0; j < kStrides; ++j) best[j] = scores[j];
+  for (int g = kStrides; g < n; g += kStrides)
+    for (int j = 0; j < kStrides; ++j) best[j] = std::max(best[j], scores[g + j]);
+}
+
+// flags[g] = 1 where scores[g] >= threshold, else 0: the candidates for the top N, found in a vector loop.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void at_least(const std::int32_t* scores, int n,
+                                                                           std::int32_t threshold, std::uint8_t* flags) {
+  for (int g = 0; g < n; ++g) flags[g] = scores[g] >= threshold;
+}
 
 }  // namespace
 
@@ -63,6 +79,7 @@ SenoneScorer::SenoneScorer(PtmModel model, std::vector<int> senone_codebook, int
   logmath_free(table);
   densities_.resize(size_t(model_.densities));
   scores_.resize(size_t(model_.densities));
+  flags_.assign((size_t(model_.densities) + 7) / 8 * 8, 0);  // whole words; the padding stays 0
   top_.resize(size_t(model_.codebooks) * model_.stream_dims.size() * size_t(top_n_));
   evaluated_.assign(size_t(model_.codebooks), 0);
   kept_.resize(top_.size());
@@ -92,13 +109,23 @@ void SenoneScorer::evaluate_codebook(int codebook, const float* const* feature) 
       for (; j > 0 && entry.score > top[j - 1].score; --j) top[j] = top[j - 1];
       top[j] = entry;
     }
-    for (int first = 0; first < n; first += kGroup) {
-      const int last = std::min(first + kGroup, n);
-      std::int32_t group_best = std::numeric_limits<std::int32_t>::min();
-      for (int g = first; g < last; ++g) group_best = std::max(group_best, scores_[size_t(g)]);
-      // A truncated density below the N-th's means the density is below it too.
-      if (group_best < top[top_n_ - 1].score) continue;
-      for (int g = first; g < last; ++g) {
+    // Only Gaussians whose truncated density reaches the final N-th's can stay in (a truncated density below
+    // it means the density is below it too), which is at least the N-th of those kept and the N-th of the
+    // strided bests: the others are skipped, 8 at a time. (One that would have got in and been pushed out
+    // again changes nothing: what it would have pushed out was no better.)
+    std::int32_t threshold = top[top_n_ - 1].score;
+    if (n % kStrides == 0 && top_n_ <= kStrides) {
+      std::array<std::int32_t, kStrides> best;
+      strided_best(scores_.data(), n, best.data());
+      std::nth_element(best.begin(), best.begin() + (top_n_ - 1), best.end(), std::greater<>());
+      threshold = std::max(threshold, best[size_t(top_n_ - 1)]);
+    }
+    at_least(scores_.data(), n, threshold, flags_.data());
+    for (size_t word = 0; word < flags_.size() / 8; ++word) {
+      std::uint64_t bits;
+      std::memcpy(&bits, flags_.data() + word * 8, sizeof bits);
+      for (; bits; bits &= bits - 1) {
+        const int g = int(word * 8) + (std::countr_zero(bits) >> 3);
         if (densities_[size_t(g)] < float(top[top_n_ - 1].score)) continue;
         if (std::any_of(top, top + top_n_, [&](const Top& t) { return t.density == g; })) continue;
         const std::int32_t score = scores_[size_t(g)];

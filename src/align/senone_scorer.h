@@ -44,6 +44,7 @@ class SenoneScorer {
   int top_n_;
   std::array<std::uint8_t, 256> log_add_{};  // -log(1 + base^-d) in score units, as PocketSphinx's 8-bit table
   std::vector<float> densities_;             // scratch: one codebook stream's log densities
+  std::vector<std::uint8_t> flags_;          // scratch: which Gaussians may enter the top N
   std::vector<std::int32_t> scores_;         // scratch: the same, truncated to integers
   std::vector<Top> top_;                     // [codebook][stream][top_n]
   std::vector<std::int32_t> kept_;           // [codebook][stream][top_n]: the Gaussians of top_ when last evaluated
