@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "align/acoustic_model.h"
+#include "test_support.h"
 
 extern "C" {
 typedef struct acmod_s acmod_t;
@@ -165,6 +166,21 @@ TEST_P(SenoneScorerTest, SelectedSenonesScoreAsPocketSphinx) {
   }
   ASSERT_GT(compared, 100 * ours.size());
   EXPECT_EQ(differing, 0u) << "of " << compared << ", by up to " << largest;
+}
+
+// A truncated or foreign model file is a clear error naming it, not a crash or a read past its end.
+TEST(SenoneScorer, DamagedModelFilesAreClearErrors) {
+  if (!std::filesystem::exists(kModel / "sendump")) GTEST_SKIP() << "pocketsphinx-en-us not installed";
+  for (const char* damaged : {"means", "variances", "sendump"}) {
+    for (const size_t keep : {size_t(0), size_t(40), size_t(100000)}) {
+      vocalip::testing::TempDir dir;
+      for (const auto& entry : std::filesystem::directory_iterator(kModel))
+        std::filesystem::copy_file(entry.path(), dir / entry.path().filename().string());
+      std::filesystem::resize_file(dir / damaged, keep);
+      const std::string error = vocalip::testing::error_of([&] { AcousticModel model(dir.path()); });
+      EXPECT_NE(error.find(damaged), std::string::npos) << damaged << " cut to " << keep << ": " << error;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(RealSpeech, SenoneScorerTest, ::testing::Values("goforward.raw", "numbers.raw", "something.raw"));
