@@ -42,6 +42,10 @@ if(NODE_PROGRAM)
   endforeach()
 endif()
 
+# The senone scorer's test compares with PocketSphinx's own scoring, so it uses PocketSphinx directly.
+target_include_directories(senone_scorer_test PRIVATE ${POCKETSPHINX_INCLUDE_DIRS})
+target_compile_definitions(senone_scorer_test PRIVATE VOCALIP_POCKETSPHINX_MODEL_DIR_FOR_TESTS="${VOCALIP_POCKETSPHINX_MODEL_DIR}/en-us")
+
 # The Blender add-on in real headless Blender (tests/blender/addon_test.py), a ctest test per test method so they
 # run in parallel; each skips (exit 77) where Blender is not installed.
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/blender/addon_test.py VOCALIP_BLENDER_TESTS REGEX "^    def test_")
