@@ -24,6 +24,8 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswsc
 find_package(dlib REQUIRED)
 # Preview video: cairo draws the frames (the ffmpeg program encodes them).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# vocalip view serves the web viewer with cpp-httplib.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # Sanitizer build of everything (library, CLI, tests): scripts/sanitize.sh runs the test suite with it.
 option(VOCALIP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -42,34 +44,86 @@ include(cmake/embed.cmake)
 file(GLOB VOCALIP_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/*/*.tsv ${CMAKE_SOURCE_DIR}/data/model/*.vocalip)
 vocalip_embed(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp ${VOCALIP_DATA_FILES})
 
-# One folder per stage; every .cpp under src/ except the CLI is library code.
+# One folder per stage. vocalip_lib is every stage but capture/ (ffmpeg's libraries, dlib) and render/ (cairo),
+# which are libraries of their own, so that a run loads only the shared libraries it uses (see the plugins below).
+add_library(vocalip_headers INTERFACE)
+target_include_directories(vocalip_headers INTERFACE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(vocalip_headers INTERFACE nlohmann_json::nlohmann_json)
+
 file(GLOB_RECURSE VOCALIP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/cli/")
+list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/(cli|capture|render)/")
 add_library(vocalip_lib STATIC ${VOCALIP_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_data.cpp)
 set_target_properties(vocalip_lib PROPERTIES OUTPUT_NAME vocalip POSITION_INDEPENDENT_CODE ON)
-target_include_directories(vocalip_lib PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS})
+target_include_directories(vocalip_lib PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS} ${ESPEAK_INCLUDE_DIRS})
 target_compile_options(vocalip_lib PRIVATE -Wall -Wextra)
+# espeak-ng is opened with dlopen on first use (src/core/espeak.cpp): its audio output pulls in some 25 shared
+# libraries that a run whose words are all in the dictionary never needs.
+# Its soname is the real file's name up to the major version (libespeak-ng.so.1.1.51 -> libespeak-ng.so.1).
+list(GET ESPEAK_LINK_LIBRARIES 0 VOCALIP_ESPEAK_LIBRARY)
+file(REAL_PATH ${VOCALIP_ESPEAK_LIBRARY} VOCALIP_ESPEAK_LIBRARY)
+get_filename_component(VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_LIBRARY} NAME)
+string(REGEX MATCH "^.*\\.so\\.[0-9]+" VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_SONAME})
+if(NOT VOCALIP_ESPEAK_SONAME)
+  message(FATAL_ERROR "cannot tell the soname of ${VOCALIP_ESPEAK_LIBRARY} (expected libespeak-ng.so.N...)")
+endif()
 target_compile_definitions(vocalip_lib PRIVATE
   VOCALIP_POCKETSPHINX_MODEL_DIR="${VOCALIP_POCKETSPHINX_MODEL_DIR}"
   VOCALIP_MECAB_DIC_DIR="${VOCALIP_MECAB_DIC_DIR}"
   VOCALIP_ESPEAK_DATA_DIR="${VOCALIP_ESPEAK_DATA_DIR}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/espeak.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOCALIP_ESPEAK_SONAME="${VOCALIP_ESPEAK_SONAME}")
 target_link_libraries(vocalip_lib PUBLIC
-  PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} PkgConfig::ESPEAK
-  nlohmann_json::nlohmann_json ${MECAB_LIBRARY} PkgConfig::CAIRO)
-target_link_libraries(vocalip_lib PRIVATE PkgConfig::FFMPEG dlib::dlib)
+  vocalip_headers PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} ${MECAB_LIBRARY} ${CMAKE_DL_LIBS})
 
+# capture/ and render/: each an object library, linked into a static library (with vocalip_lib, for tests,
+# benches and fuzzers) and into the CLI's plugin of its command.
+file(GLOB VOCALIP_CAPTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/capture/*.cpp)
+file(GLOB VOCALIP_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/render/*.cpp)
+set(VOCALIP_CAPTURE_LIBRARIES PkgConfig::FFMPEG dlib::dlib)
+set(VOCALIP_RENDER_LIBRARIES PkgConfig::CAIRO)
+foreach(stage capture render)
+  string(TOUPPER ${stage} STAGE)
+  add_library(vocalip_${stage}_objects OBJECT ${VOCALIP_${STAGE}_SOURCES})
+  set_target_properties(vocalip_${stage}_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(vocalip_${stage}_objects PRIVATE -Wall -Wextra)
+  target_link_libraries(vocalip_${stage}_objects PRIVATE vocalip_headers ${VOCALIP_${STAGE}_LIBRARIES})
+  add_library(vocalip_${stage} STATIC $<TARGET_OBJECTS:vocalip_${stage}_objects>)
+  target_link_libraries(vocalip_${stage} PUBLIC vocalip_lib ${VOCALIP_${STAGE}_LIBRARIES})
+endforeach()
+
+# The CLI. capture, render and view run in plugins, vocalip_<command>.so, that the binary opens with dlopen only
+# for their command (src/cli/plugin_commands.h): the other commands never load ffmpeg's libraries, dlib, cairo
+# or cpp-httplib. A plugin holds only its command and stage; everything else it calls is in the binary, which
+# therefore has all of vocalip_lib and exports its symbols.
 file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+set(VOCALIP_PLUGIN_INSTALL_DIR lib/vocalip)
 add_executable(vocalip ${VOCALIP_CLI_SOURCES})
-target_link_libraries(vocalip PRIVATE vocalip_lib CLI11::CLI11)
+set_target_properties(vocalip PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(vocalip PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vocalip_lib>" CLI11::CLI11)
+target_link_options(vocalip PRIVATE -Wl,--as-needed)
 target_compile_options(vocalip PRIVATE -Wall -Wextra)
-install(TARGETS vocalip vocalip_lib)
+target_compile_definitions(vocalip PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}")
+set(VOCALIP_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/web)
+foreach(command capture render view)
+  add_library(vocalip_${command}_plugin MODULE ${CMAKE_SOURCE_DIR}/src/cli/plugins/${command}.cpp)
+  set_target_properties(vocalip_${command}_plugin PROPERTIES OUTPUT_NAME vocalip_${command} PREFIX "")
+  target_compile_options(vocalip_${command}_plugin PRIVATE -Wall -Wextra)
+  target_link_options(vocalip_${command}_plugin PRIVATE -Wl,--as-needed)
+  target_link_libraries(vocalip_${command}_plugin PRIVATE vocalip_headers CLI11::CLI11)
+  add_dependencies(vocalip vocalip_${command}_plugin)
+endforeach()
+target_sources(vocalip_capture_plugin PRIVATE $<TARGET_OBJECTS:vocalip_capture_objects>)
+target_link_libraries(vocalip_capture_plugin PRIVATE ${VOCALIP_CAPTURE_LIBRARIES})
+target_sources(vocalip_render_plugin PRIVATE $<TARGET_OBJECTS:vocalip_render_objects>)
+target_link_libraries(vocalip_render_plugin PRIVATE ${VOCALIP_RENDER_LIBRARIES})
+target_link_libraries(vocalip_view_plugin PRIVATE PkgConfig::HTTPLIB)
+target_compile_definitions(vocalip_view_plugin PRIVATE VOCALIP_VIEWER_BUILD_DIR="${VOCALIP_VIEWER_BUILD_DIR}")
+install(TARGETS vocalip vocalip_lib vocalip_capture vocalip_render)
+install(TARGETS vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
+        LIBRARY DESTINATION ${VOCALIP_PLUGIN_INSTALL_DIR})
 
 # The web viewer of `vocalip view` (web/: three.js, three-vrm): Vite builds it into build/web, installed as
 # share/vocalip/web beside bin/vocalip. It needs web/node_modules (npm ci in web/, done by scripts/setup.sh).
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-target_link_libraries(vocalip PRIVATE PkgConfig::HTTPLIB)
-set(VOCALIP_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/web)
-target_compile_definitions(vocalip PRIVATE VOCALIP_VIEWER_BUILD_DIR="${VOCALIP_VIEWER_BUILD_DIR}")
 find_program(NPM npm)
 if(NPM AND EXISTS ${CMAKE_SOURCE_DIR}/web/node_modules/vite)
   file(GLOB_RECURSE VOCALIP_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/src/*)

@@ -6,6 +6,7 @@ foreach(bench_source IN LISTS VOCALIP_BENCHES)
   add_executable(${name} ${bench_source})
   target_link_libraries(${name} PRIVATE vocalip_lib benchmark::benchmark)
 endforeach()
+target_link_libraries(capture_bench PRIVATE vocalip_capture)
 
 # Alignment accuracy against reference labels and real-time factor: a plain program that prints tables
 # (run it through bench/run_alignment_accuracy.sh).
@@ -18,7 +19,7 @@ target_compile_definitions(alignment_accuracy PRIVATE
 
 # Synthesis accuracy on the GRID validation split against measured lips: one table (bench/run_synthesis_accuracy.sh).
 add_executable(synthesis_accuracy synthesis_accuracy.cpp synthesis_methods.cpp lip_scores.cpp)
-target_link_libraries(synthesis_accuracy PRIVATE vocalip_lib)
+target_link_libraries(synthesis_accuracy PRIVATE vocalip_capture)
 target_compile_definitions(synthesis_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
 
 # Streaming lip sync against the offline result of the same audio and text: one table (bench/stream_accuracy.cpp).

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "capture/labelled_track.h"
-#include "capture/lip_track.h"
 #include "core/error.h"
+#include "tracks/labelled_track.h"
+#include "tracks/lip_track.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;

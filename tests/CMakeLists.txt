@@ -17,6 +17,10 @@ foreach(test_source IN LISTS VOCALIP_TESTS)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The tests of capture/ and render/ link their libraries (which bring ffmpeg and dlib, cairo).
+target_link_libraries(capture_test PRIVATE vocalip_capture)
+target_link_libraries(render_test PRIVATE vocalip_render)
+
 # vocalip view's test talks HTTP to the running command (cpp-httplib, found beside the vocalip target).
 target_link_libraries(view_test PRIVATE PkgConfig::HTTPLIB)
 

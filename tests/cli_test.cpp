@@ -5,10 +5,10 @@
 
 #include <filesystem>
 
-#include "capture/labelled_track.h"
 #include "core/tsv.h"
 #include "model/default_model.h"
 #include "model/model_file.h"
+#include "tracks/labelled_track.h"
 #include "training/train.h"
 #include "test_support.h"
 

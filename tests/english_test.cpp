@@ -242,6 +242,28 @@ TEST(EnglishDictionary, RejectsUnknownPhonesNamingTheLine) {
   }
 }
 
+// The default dictionary is searched in place, on the assumption that its words are in byte order: every word
+// of it, and words it lacks, must be answered as the parsed dictionary answers them.
+TEST(EnglishDictionary, TheDefaultDictionarySearchedInPlaceAnswersAsTheParsedOne) {
+  const EnglishFrontEnd parsed(EnglishFrontEnd::default_dictionary());
+  const std::string text = testing::read_file(EnglishFrontEnd::default_dictionary());
+  std::vector<std::string> words = {"", "zzzzzzzz", "aaaa", "one(2)", "a(2)", "\xff", "'"};
+  for (size_t pos = 0; pos < text.size();) {
+    size_t end = std::min(text.find('\n', pos), text.size());
+    words.push_back(text.substr(pos, text.find(' ', pos) - pos));
+    words.push_back(words.back() + "x");
+    words.push_back(words.back().substr(0, words.back().size() - 2));
+    pos = end + 1;
+  }
+  size_t known = 0;
+  for (const std::string& word : words) {
+    const auto expected = parsed.dictionary_pronunciation(word);
+    ASSERT_EQ(front_end().dictionary_pronunciation(word), expected) << "'" << word << "'";
+    known += expected.has_value();
+  }
+  EXPECT_GT(known, 120000u);
+}
+
 TEST(EnglishDictionary, MissingFileThrows) {
   testing::TempDir dir;
   EXPECT_THROW(EnglishFrontEnd(dir / "absent.dict"), Error);

@@ -12,13 +12,13 @@
 
 #include "audio/audio.h"
 #include "batch/manifest.h"
-#include "capture/labelled_track.h"
-#include "capture/lip_track.h"
 #include "core/error.h"
 #include "labels/labels.h"
 #include "model/model_file.h"
 #include "text/english.h"
 #include "text/japanese.h"
+#include "tracks/labelled_track.h"
+#include "tracks/lip_track.h"
 #include "test_support.h"
 
 namespace vocalip {

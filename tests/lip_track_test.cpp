@@ -1,4 +1,4 @@
-#include "capture/lip_track.h"
+#include "tracks/lip_track.h"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include <functional>
 
 #include "audio/audio.h"
-#include "capture/lip_track.h"
+#include "tracks/lip_track.h"
 
 namespace vocalip {
 

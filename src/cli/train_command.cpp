@@ -6,13 +6,13 @@
 #include <iostream>
 #include <memory>
 
-#include "capture/labelled_track.h"
 #include "cli/commands.h"
 #include "core/error.h"
 #include "training/adapt.h"
 #include "training/grid_training.h"
 #include "model/model_file.h"
 #include "model/model_info.h"
+#include "tracks/labelled_track.h"
 #include "training/train.h"
 
 namespace vocalip::cli {

@@ -1,5 +1,6 @@
 #include "core/espeak.h"
 
+#include <dlfcn.h>
 #include <espeak-ng/speak_lib.h>
 
 #include <algorithm>
@@ -26,24 +27,45 @@ class Library {
   // Locks the library for one call and selects the voice; throws Error if espeak-ng is unusable.
   std::unique_lock<std::mutex> use(std::string_view voice) {
     std::unique_lock lock(mutex_);
-    if (sample_rate_ <= 0)
-      throw Error("espeak-ng could not load its data; install espeak-ng-data or set ESPEAK_DATA_PATH");
+    if (!loaded_)
+      throw Error(std::string("cannot load espeak-ng's library ") + VOCALIP_ESPEAK_SONAME + "; install libespeak-ng1");
+    if (sample_rate_ <= 0) throw Error("espeak-ng could not load its data; install espeak-ng-data or set ESPEAK_DATA_PATH");
     if (voice != voice_) {
-      if (espeak_SetVoiceByName(std::string(voice).c_str()) != EE_OK)
+      if (set_voice_by_name(std::string(voice).c_str()) != EE_OK)
         throw Error("espeak-ng has no voice '" + std::string(voice) + "'; install espeak-ng-data");
       voice_ = voice;
     }
     return lock;
   }
 
+  // espeak-ng's functions; call them only while holding the lock of use().
+  decltype(&espeak_SetVoiceByName) set_voice_by_name = nullptr;
+  decltype(&espeak_TextToPhonemes) text_to_phonemes = nullptr;
+  decltype(&espeak_Synth) synth = nullptr;
+
  private:
+  // espeak-ng is opened on first use, not linked: its audio output brings about 25 shared libraries (PulseAudio,
+  // ALSA, X11, systemd) into every run, and most runs never read a word that the dictionary lacks. It is never
+  // closed: espeak-ng keeps global state until the process exits.
   Library() {
+    void* library = dlopen(VOCALIP_ESPEAK_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) return;
+    auto symbol = [library]<typename Function>(Function& function, const char* name) {
+      function = reinterpret_cast<Function>(dlsym(library, name));
+      return function != nullptr;
+    };
+    decltype(&espeak_Initialize) initialize = nullptr;
+    decltype(&espeak_SetSynthCallback) set_synth_callback = nullptr;
+    loaded_ = symbol(initialize, "espeak_Initialize") && symbol(set_synth_callback, "espeak_SetSynthCallback") &&
+              symbol(set_voice_by_name, "espeak_SetVoiceByName") && symbol(text_to_phonemes, "espeak_TextToPhonemes") &&
+              symbol(synth, "espeak_Synth");
+    if (!loaded_) return;
     const char* data_dir = VOCALIP_ESPEAK_DATA_DIR[0] ? VOCALIP_ESPEAK_DATA_DIR : nullptr;
     // The legacy espeak_Initialize is the only entry point that can switch phoneme events on; with
     // AUDIO_OUTPUT_SYNCHRONOUS it opens no audio device and espeak_Synth returns when synthesis is done.
-    sample_rate_ = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, data_dir,
-                                     espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
-    if (sample_rate_ > 0) espeak_SetSynthCallback(&Library::on_synthesis);
+    sample_rate_ =
+        initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, data_dir, espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+    if (sample_rate_ > 0) set_synth_callback(&Library::on_synthesis);
   }
 
   static int on_synthesis(short*, int, espeak_EVENT* events) {
@@ -60,6 +82,7 @@ class Library {
     return 0;  // keep synthesising
   }
 
+  bool loaded_ = false;
   std::mutex mutex_;
   int sample_rate_ = 0;
   std::string voice_;
@@ -122,13 +145,14 @@ std::string readable_text(std::string_view text) {
 
 std::vector<std::string> text_to_phonemes(std::string_view text, std::string_view voice) {
   std::string terminated = readable_text(text);
-  auto lock = Library::instance().use(voice);
+  Library& library = Library::instance();
+  auto lock = library.use(voice);
   std::vector<std::string> mnemonics;
   // espeak_TextToPhonemes translates one clause per call and advances the pointer; null at the end.
   const void* position = terminated.c_str();
   const int phoneme_mode = espeakPHONEMES_SHOW | (kPhonemeSeparator << 8);
   while (position != nullptr) {
-    const char* output = espeak_TextToPhonemes(&position, espeakCHARS_UTF8, phoneme_mode);
+    const char* output = library.text_to_phonemes(&position, espeakCHARS_UTF8, phoneme_mode);
     if (output != nullptr) append_mnemonics(output, mnemonics);
   }
   return mnemonics;
@@ -136,10 +160,11 @@ std::vector<std::string> text_to_phonemes(std::string_view text, std::string_vie
 
 Speech speak(std::string_view text, std::string_view voice) {
   std::string terminated = readable_text(text);
-  auto lock = Library::instance().use(voice);
+  Library& library = Library::instance();
+  auto lock = library.use(voice);
   Speech speech;
-  espeak_ERROR result = espeak_Synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0,
-                                     espeakCHARS_UTF8, nullptr, &speech);
+  espeak_ERROR result =
+      library.synth(terminated.c_str(), terminated.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8, nullptr, &speech);
   if (result != EE_OK) throw Error("espeak-ng failed to speak the text; check that espeak-ng-data is installed");
   if (!speech.phonemes.empty()) speech.end = std::max(speech.end, speech.phonemes.back().start);
   return speech;

@@ -1,5 +1,10 @@
 #include "text/english.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -23,11 +28,18 @@ constexpr uint8_t kNoPhone = 0xFF;  // in the phone-code table: not an English p
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+Error unreadable(const std::filesystem::path& path) {
+  return Error("cannot read the pronunciation dictionary " + path.string() +
+               "; install pocketsphinx-en-us or give a CMU-format dictionary");
+}
+
+Error without_entries(const std::filesystem::path& path) {
+  return Error("the pronunciation dictionary " + path.string() + " has no entries; give a CMU-format dictionary");
+}
+
 std::string read_whole_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in)
-    throw Error("cannot read the pronunciation dictionary " + path.string() +
-                "; install pocketsphinx-en-us or give a CMU-format dictionary");
+  if (!in) throw unreadable(path);
   std::string contents(static_cast<size_t>(in.tellg()), '\0');
   in.seekg(0);
   in.read(contents.data(), static_cast<std::streamsize>(contents.size()));
@@ -108,39 +120,125 @@ class PronunciationIndex {
   bool sorted_ = true;
 };
 
+// The default dictionary, searched where it lies instead of parsed: pocketsphinx's cmudict lists its words in byte
+// order, each word's variants "word(2)" after it, so bisecting the lines of the mapped file finds a word in 17
+// steps. A run reads only the pages it looks at, instead of parsing all 135k lines (20 ms, 7 MB) for the few words
+// of a transcript. The variants are out of order ("one(2)" before "one's") and are stepped over. english_test
+// checks that every word is answered as the parsed dictionary answers it.
+class MappedDictionary {
+ public:
+  explicit MappedDictionary(const std::filesystem::path& path) {
+    const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat info {};
+    if (fd < 0 || fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+      if (fd >= 0) close(fd);
+      throw unreadable(path);
+    }
+    void* data = info.st_size > 0 ? mmap(nullptr, size_t(info.st_size), PROT_READ, MAP_PRIVATE, fd, 0) : MAP_FAILED;
+    close(fd);
+    if (info.st_size == 0) throw without_entries(path);
+    if (data == MAP_FAILED) throw unreadable(path);
+    // Bisection touches a page here and there: reading ahead around each would map most of the file.
+    madvise(data, size_t(info.st_size), MADV_RANDOM);
+    text_ = std::string_view(static_cast<const char*>(data), size_t(info.st_size));
+  }
+  ~MappedDictionary() { munmap(const_cast<char*>(text_.data()), text_.size()); }
+  MappedDictionary(const MappedDictionary&) = delete;
+  MappedDictionary& operator=(const MappedDictionary&) = delete;
+
+  // The word's line (its first pronunciation), or empty if the dictionary lacks it.
+  std::string_view line_of(std::string_view word) const {
+    size_t low = 0, high = text_.size();  // the lines that start in [low, high) may hold the word; low starts one
+    while (low < high) {
+      const size_t middle = low + (high - low) / 2;
+      const size_t start = middle == 0 ? 0 : text_.rfind('\n', middle - 1) + 1;  // npos + 1 is 0
+      size_t line = start;
+      while (line < high && !is_word_line(line)) line = next_line(line);
+      if (line >= high) {
+        high = start;  // only variants from start on
+        continue;
+      }
+      const int order = compare_key(line, word);
+      if (order == 0) return text_.substr(line, next_line(line) - line);
+      if (order < 0)
+        low = next_line(line);
+      else
+        high = line;
+    }
+    return {};
+  }
+
+  int line_number(std::string_view line) const { return 1 + int(std::count(text_.data(), line.data(), '\n')); }
+
+ private:
+  size_t next_line(size_t line) const {
+    const size_t end = text_.find('\n', line);
+    return end == std::string_view::npos ? text_.size() : end + 1;
+  }
+  size_t key_end(size_t line) const {
+    size_t end = line;
+    while (end < text_.size() && !is_space(text_[end]) && text_[end] != '\n') ++end;
+    return end;
+  }
+  // A line with a word's first pronunciation: not a variant, comment or empty line.
+  bool is_word_line(size_t line) const {
+    const size_t end = key_end(line);
+    return end > line && text_[end - 1] != ')' && text_.compare(line, 3, ";;;") != 0;
+  }
+  // The line's word, in lower case as the parsed dictionary keeps it, against `word`.
+  int compare_key(size_t line, std::string_view word) const {
+    const size_t end = key_end(line);
+    for (size_t k = 0; line + k < end; ++k) {
+      if (k == word.size()) return 1;
+      char c = text_[line + k];
+      if (c >= 'A' && c <= 'Z') c += 'a' - 'A';
+      if (c != word[k]) return (unsigned char)c < (unsigned char)word[k] ? -1 : 1;
+    }
+    return end - line == word.size() ? 0 : -1;
+  }
+
+  std::string_view text_;
+};
+
 }  // namespace
 
 struct EnglishFrontEnd::Impl {
   using PhoneRange = PronunciationIndex::PhoneRange;
 
+  // Pronunciations come from either the parsed dictionary (any CMU-format file) or the mapped default one.
   std::string dictionary_text;  // the file as read; the index keys point into it
   PronunciationIndex pronunciations;
   std::vector<uint8_t> phone_pool;  // every pronunciation's phones, as indices into phone_names
+  std::unique_ptr<MappedDictionary> mapped;
+  std::filesystem::path path;
+
+  std::array<uint8_t, 65536> phone_index;  // by phone_code
   std::vector<std::string> phone_names;
   EnglishNormaliser normaliser;
 
+  Impl();
   void load(const std::filesystem::path& path);
-  void add_entry(std::string_view line, int line_number, const std::array<uint8_t, 65536>& phone_index,
-                 const std::filesystem::path& path);
-  const PhoneRange* find(std::string_view word) const { return pronunciations.find(word); }
-  std::vector<std::string> dictionary_phones(const PhoneRange& range) const {
-    std::vector<std::string> phones;
-    phones.reserve(range.size);
-    for (uint32_t k = 0; k < range.size; ++k) phones.push_back(phone_names[phone_pool[range.begin + k]]);
-    return phones;
-  }
+  void add_entry(std::string_view line, int line_number);
+  // The phones of the pronunciation that follows a line's word, appended to `out`; throws Error naming the line
+  // for a phone outside the English phone set.
+  template <typename LineNumber>
+  void append_phones(std::string_view pronunciation, const LineNumber& line_number, std::vector<uint8_t>& out) const;
+  std::optional<std::vector<std::string>> dictionary_phones(std::string_view word) const;
+  bool knows(std::string_view word) const;
   std::vector<std::string> pronounce(const SpokenWord& word) const;
 };
 
-void EnglishFrontEnd::Impl::load(const std::filesystem::path& path) {
-  std::array<uint8_t, 65536> phone_index;
+EnglishFrontEnd::Impl::Impl() {
   phone_index.fill(kNoPhone);
   for (const PhoneInfo& phone : phone_set(Language::English).phones()) {
     if (phone.name == kPause) continue;
     phone_index[phone_code(phone.name)] = uint8_t(phone_names.size());
     phone_names.push_back(phone.name);
   }
+}
 
+void EnglishFrontEnd::Impl::load(const std::filesystem::path& dictionary) {
+  path = dictionary;
   dictionary_text = read_whole_file(path);
   pronunciations.reserve(dictionary_text.size() / 24);  // cmudict lines average 24 bytes
   phone_pool.reserve(dictionary_text.size() / 3);
@@ -149,19 +247,16 @@ void EnglishFrontEnd::Impl::load(const std::filesystem::path& path) {
   for (size_t pos = 0; pos < text.size();) {
     size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
-    add_entry(text.substr(pos, end - pos), ++line_number, phone_index, path);
+    add_entry(text.substr(pos, end - pos), ++line_number);
     pos = end + 1;
   }
   pronunciations.finish();
-  if (pronunciations.size() == 0)
-    throw Error("the pronunciation dictionary " + path.string() + " has no entries; give a CMU-format dictionary");
+  if (pronunciations.size() == 0) throw without_entries(path);
 }
 
 // One line "word PH PH ..." or "word(2) PH PH ...". Only a word's first pronunciation is kept: the numbered
 // variants are alternatives, and the first is the common one.
-void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
-                                      const std::array<uint8_t, 65536>& phone_index,
-                                      const std::filesystem::path& path) {
+void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number) {
   if (line.empty() || line.starts_with(";;;")) return;
   size_t word_end = 0;
   while (word_end < line.size() && !is_space(line[word_end])) ++word_end;
@@ -174,31 +269,68 @@ void EnglishFrontEnd::Impl::add_entry(std::string_view line, int line_number,
   if (word.ends_with(')')) return;  // "word(2)": a later variant
 
   PhoneRange range{uint32_t(phone_pool.size()), 0};
-  for (size_t pos = word_end; pos < line.size();) {
-    while (pos < line.size() && is_space(line[pos])) ++pos;
-    size_t start = pos;
-    while (pos < line.size() && !is_space(line[pos])) ++pos;
-    if (pos == start) break;
-    std::string_view phone = without_stress(line.substr(start, pos - start));
-    uint8_t index = phone.size() == 1 || phone.size() == 2 ? phone_index[phone_code(phone)] : kNoPhone;
-    if (index == kNoPhone)
-      throw Error(path.string() + " line " + std::to_string(line_number) + ": '" + std::string(phone) +
-                  "' is not an English phone (data/phones/en.tsv); give a CMU-format ARPAbet dictionary");
-    phone_pool.push_back(index);
-    ++range.size;
-  }
+  const auto this_line = [line_number] { return line_number; };
+  append_phones(line.substr(word_end), this_line, phone_pool);
+  range.size = uint32_t(phone_pool.size() - range.begin);
   if (range.size > 0) pronunciations.add(word, range);
 }
 
+template <typename LineNumber>
+void EnglishFrontEnd::Impl::append_phones(std::string_view pronunciation, const LineNumber& line_number,
+                                          std::vector<uint8_t>& out) const {
+  for (size_t pos = 0; pos < pronunciation.size();) {
+    while (pos < pronunciation.size() && is_space(pronunciation[pos])) ++pos;
+    size_t start = pos;
+    while (pos < pronunciation.size() && !is_space(pronunciation[pos])) ++pos;
+    if (pos == start) break;
+    std::string_view phone = without_stress(pronunciation.substr(start, pos - start));
+    uint8_t index = phone.size() == 1 || phone.size() == 2 ? phone_index[phone_code(phone)] : kNoPhone;
+    if (index == kNoPhone)
+      throw Error(path.string() + " line " + std::to_string(line_number()) + ": '" + std::string(phone) +
+                  "' is not an English phone (data/phones/en.tsv); give a CMU-format ARPAbet dictionary");
+    out.push_back(index);
+  }
+}
+
+std::optional<std::vector<std::string>> EnglishFrontEnd::Impl::dictionary_phones(std::string_view word) const {
+  std::vector<uint8_t> indices;
+  if (mapped) {
+    std::string_view line = mapped->line_of(word);
+    if (line.empty()) return std::nullopt;
+    if (line.ends_with('\n')) line.remove_suffix(1);
+    const auto this_line = [&] { return mapped->line_number(line); };  // counted only for an error
+    append_phones(line.substr(word.size()), this_line, indices);
+  } else {
+    const PhoneRange* range = pronunciations.find(word);
+    if (range == nullptr) return std::nullopt;
+    indices.assign(phone_pool.begin() + range->begin, phone_pool.begin() + range->begin + range->size);
+  }
+  if (indices.empty()) return std::nullopt;
+  std::vector<std::string> phones;
+  phones.reserve(indices.size());
+  for (uint8_t index : indices) phones.push_back(phone_names[index]);
+  return phones;
+}
+
+bool EnglishFrontEnd::Impl::knows(std::string_view word) const {
+  if (!mapped) return pronunciations.find(word) != nullptr;
+  return dictionary_phones(word).has_value();
+}
+
 std::vector<std::string> EnglishFrontEnd::Impl::pronounce(const SpokenWord& word) const {
-  if (const auto* range = find(word.text)) return dictionary_phones(*range);
+  if (auto phones = dictionary_phones(word.text)) return std::move(*phones);
   if (word.text.ends_with("'s")) {
-    if (const auto* base = find(std::string_view(word.text).substr(0, word.text.size() - 2)))
-      return with_apostrophe_s(dictionary_phones(*base));
+    if (auto base = dictionary_phones(std::string_view(word.text).substr(0, word.text.size() - 2)))
+      return with_apostrophe_s(std::move(*base));
   }
   // Names, coinages, foreign words: espeak-ng's letter-to-sound rules, from the spelling as written so that
   // capitals ("NATO", "XYZ") read as it would read them.
   return espeak_word_to_arpabet(espeak::text_to_phonemes(word.spelling, kEspeakVoice));
+}
+
+EnglishFrontEnd::EnglishFrontEnd() : impl_(std::make_unique<Impl>()) {
+  impl_->path = default_dictionary();
+  impl_->mapped = std::make_unique<MappedDictionary>(impl_->path);
 }
 
 EnglishFrontEnd::EnglishFrontEnd(const std::filesystem::path& dictionary) : impl_(std::make_unique<Impl>()) {
@@ -214,15 +346,19 @@ std::filesystem::path EnglishFrontEnd::default_dictionary() {
 }
 
 std::vector<std::string> EnglishFrontEnd::normalise(std::string_view text) const {
-  auto is_known = [this](std::string_view word) { return impl_->find(word) != nullptr; };
+  auto is_known = [this](std::string_view word) { return impl_->knows(word); };
   std::vector<std::string> words;
   for (auto& word : impl_->normaliser.normalise(text, is_known)) words.push_back(std::move(word.text));
   return words;
 }
 
+std::optional<std::vector<std::string>> EnglishFrontEnd::dictionary_pronunciation(std::string_view word) const {
+  return impl_->dictionary_phones(word);
+}
+
 Transcript EnglishFrontEnd::read(std::string_view text) const {
   limits::check_transcript_bytes(text);
-  auto is_known = [this](std::string_view word) { return impl_->find(word) != nullptr; };
+  auto is_known = [this](std::string_view word) { return impl_->knows(word); };
   Transcript transcript{Language::English, {}};
   const std::vector<SpokenWord> words = impl_->normaliser.normalise(text, is_known);
   limits::check_transcript_words(words.size());

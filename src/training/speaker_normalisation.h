@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "capture/lip_track.h"
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "tracks/lip_track.h"
 
 namespace vocalip {
 

@@ -1,4 +1,4 @@
-#include "capture/labelled_track.h"
+#include "tracks/labelled_track.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>

@@ -13,8 +13,8 @@
 #include <string>
 #include <string_view>
 
-#include "capture/lip_track.h"
 #include "core/timeline.h"
+#include "tracks/lip_track.h"
 
 namespace vocalip {
 
