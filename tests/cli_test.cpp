@@ -8,10 +8,10 @@
 #include <sstream>
 #include <vector>
 
-#include "capture/labelled_track.h"
 #include "core/tsv.h"
 #include "model/default_model.h"
 #include "model/model_file.h"
+#include "tracks/labelled_track.h"
 #include "training/train.h"
 #include "test_support.h"
 
