@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -76,8 +77,9 @@ class Receiver {
     std::lock_guard lock(receiver->mutex_);
     Message message{path, "", 0};
     if (argc == 2 && std::string(types) == "sf") {
-      message.name = &argv[0]->s;
-      message.value = argv[1]->f;
+      // OSC arguments are 4-byte aligned, lo_arg (a union with 64-bit members) wants 8: read the bytes, not the union.
+      message.name = reinterpret_cast<const char*>(argv[0]);
+      std::memcpy(&message.value, argv[1], sizeof message.value);
     }
     if (receiver->open_)
       receiver->bundles_.back().push_back(message);
