@@ -284,16 +284,8 @@ std::string s16le(const std::vector<std::int16_t>& pcm) {
 }
 
 testing::CommandResult run_stream_cli(const std::filesystem::path& input, const std::string& args) {
-  testing::TempDir dir;
   // Through a pipe that passes the audio on in pieces of 1000 bytes, as a live source would.
-  const std::string command = "dd if='" + input.string() + "' bs=1000 status=none | '" VOCALIP_CLI_PATH "' stream " + args +
-                              " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
-  const int status = std::system(command.c_str());
-  testing::CommandResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = testing::read_file(dir / "out");
-  result.err = testing::read_file(dir / "err");
-  return result;
+  return testing::run_shell("dd if='" + input.string() + "' bs=1000 status=none | '" VOCALIP_CLI_PATH "' stream " + args);
 }
 
 std::vector<std::string> lines_of(const std::string& text) {

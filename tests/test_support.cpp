@@ -1,7 +1,5 @@
 #include "test_support.h"
 
-#include "core/error.h"
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +8,8 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+
+#include "core/error.h"
 
 namespace vocalip::testing {
 
@@ -63,16 +63,19 @@ void write_file(const std::filesystem::path& path, const std::string& contents) 
   std::ofstream(path, std::ios::binary) << contents;
 }
 
-CommandResult run_cli(const std::string& args) {
+CommandResult run_shell(const std::string& command) {
   TempDir dir;
-  std::string command = std::string("'") + VOCALIP_CLI_PATH + "' " + args + " >'" + (dir / "out").string() +
-                        "' 2>'" + (dir / "err").string() + "' </dev/null";
-  int status = std::system(command.c_str());
+  const std::string redirected = "{ " + command + "; } >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
+  int status = std::system(redirected.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = read_file(dir / "out");
   result.err = read_file(dir / "err");
   return result;
+}
+
+CommandResult run_cli(const std::string& args) {
+  return run_shell(std::string("'") + VOCALIP_CLI_PATH + "' " + args + " </dev/null");
 }
 
 }  // namespace vocalip::testing

@@ -36,6 +36,9 @@ struct CommandResult {
   std::string err;  // stderr
 };
 
+// Runs a shell command (a pipeline too) and captures its stdout and stderr.
+CommandResult run_shell(const std::string& command);
+
 // Runs the vocalip CLI with the given argument string (shell syntax) and captures its output.
 CommandResult run_cli(const std::string& args);
 

@@ -104,17 +104,10 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 // The bundled example through ffmpeg into `vocalip stream`, as the README's live command does.
 testing::CommandResult stream_example(const std::string& args) {
-  testing::TempDir dir;
-  const std::string command = "ffmpeg -loglevel error -i '" VOCALIP_BUILD_DIR
-                              "/examples/hello.wav' -f s16le -ar 16000 -ac 1 - 2>/dev/null | '" VOCALIP_CLI_PATH
-                              "' stream --text-file '" VOCALIP_SOURCE_DIR "/examples/hello.txt' " +
-                              args + " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
-  const int status = std::system(command.c_str());
-  testing::CommandResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = testing::read_file(dir / "out");
-  result.err = testing::read_file(dir / "err");
-  return result;
+  return testing::run_shell("ffmpeg -loglevel error -i '" VOCALIP_BUILD_DIR
+                            "/examples/hello.wav' -f s16le -ar 16000 -ac 1 - 2>/dev/null | '" VOCALIP_CLI_PATH
+                            "' stream --text-file '" VOCALIP_SOURCE_DIR "/examples/hello.txt' " +
+                            args);
 }
 
 void expect_frames_as_bundles(const std::string& names_option, const std::vector<std::string>& names) {

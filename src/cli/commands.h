@@ -73,6 +73,9 @@ class ProgressLine {
  public:
   enum class Style { Terminal, Json };
   ProgressLine(std::string what, bool enabled, Style style = Style::Terminal);
+  // As an utterance command's options ask: none with -q, JSON with --progress json, else on a terminal when the
+  // run is long enough to be worth_showing.
+  ProgressLine(std::string what, const UtteranceInput& input, bool worth_showing);
   ~ProgressLine();
   void operator()(double done);
 

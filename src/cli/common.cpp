@@ -55,6 +55,10 @@ ChosenModel::ChosenModel(const std::string& path) {
 ProgressLine::ProgressLine(std::string what, bool enabled, Style style)
     : what_(std::move(what)), enabled_(enabled && (style == Style::Json || isatty(STDERR_FILENO))), style_(style) {}
 
+ProgressLine::ProgressLine(std::string what, const UtteranceInput& input, bool worth_showing)
+    : ProgressLine(std::move(what), !input.quiet && (input.json_progress || worth_showing),
+                   input.json_progress ? Style::Json : Style::Terminal) {}
+
 ProgressLine::~ProgressLine() {
   if (enabled_ && style_ == Style::Terminal && shown_ >= 0) std::cerr << "\n";
 }
@@ -111,8 +115,7 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
            "better lips",
            input.json_progress, "note");
     utterance.duration = audio->duration();
-    ProgressLine progress("recognising", !input.quiet && (input.json_progress || audio->duration() > kProgressFromSeconds),
-                          input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
+    ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
     utterance.timeline = recognise_phones(*audio, {}, std::ref(progress));
     return utterance;
   }
@@ -125,8 +128,7 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
   }
   utterance.duration = audio->duration();
   {
-    ProgressLine progress("aligning", !input.quiet && (input.json_progress || audio->duration() > kProgressFromSeconds),
-                          input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
+    ProgressLine progress("aligning", input, audio->duration() > kProgressFromSeconds);
     utterance.timeline = Aligner().align(*audio, transcript, std::ref(progress));
   }
   if (utterance.timeline.low_confidence && !input.quiet) {

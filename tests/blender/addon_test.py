@@ -24,11 +24,12 @@ TOLERANCE = 0.01
 FPS = 24
 
 
-def reference_weights(wav, fps=FPS):
-    """What the CLI itself says for the line: the add-on's keys must follow it."""
+def reference_weights(wav, text_file=TXT):
+    """What the CLI itself says for the line (text_file None: from the voice alone): the add-on's keys must follow it."""
     with tempfile.TemporaryDirectory() as folder:
         out = os.path.join(folder, "weights.json")
-        subprocess.run([VOCALIP, "animate", wav, "--text-file", TXT, "--fps", str(fps), "-q", "-o", out], check=True)
+        text = ["--text-file", text_file] if text_file else []
+        subprocess.run([VOCALIP, "animate", wav, *text, "--fps", str(FPS), "-q", "-o", out], check=True)
         with open(out, encoding="utf-8") as file:
             return json.load(file)
 
@@ -286,11 +287,7 @@ class AddonTest(unittest.TestCase):
         self.assertEqual(result, {"FINISHED"}, error)
         self.assertIn("the phones are recognised from the voice alone", self.scene.vocalip.message)
         self.assertFalse(self.scene.vocalip.message_is_error)
-        with tempfile.TemporaryDirectory() as folder:
-            out = os.path.join(folder, "weights.json")
-            subprocess.run([VOCALIP, "animate", WAV, "--fps", str(FPS), "-q", "-o", out], check=True)
-            with open(out, encoding="utf-8") as file:
-                reference = json.load(file)
+        reference = reference_weights(WAV, text_file=None)
         self.assertTrue(reference["recognised"])
         # Recognised phones jump more than aligned ones: fewer frames fall on straight lines, so no bound on the keys.
         self.assert_follows(obj, reference, 1, {t: t.upper() for t in "aiueo"}, reduced=False)

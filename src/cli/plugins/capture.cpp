@@ -22,8 +22,7 @@ int run_capture(const CaptureOptions& options) {
   track.utterance = video.stem().string();
   track.source = video.filename().string();
   {
-    ProgressLine line("tracking the face", !options.input.quiet,
-                      options.input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
+    ProgressLine line("tracking the face", options.input, true);
     track.lips = capture_lips(video, {}, [&](const CaptureProgress& progress) {
       if (progress.frames_expected > 0) line(std::min(1.0, double(progress.frames_done) / progress.frames_expected));
     });

@@ -65,8 +65,7 @@ int run_render(const RenderOptions& options) {
   video.fps = options.fps;
   video.audio = options.input.audio;
   const size_t frames = preview_frame_count(utterance.duration, options.fps);
-  ProgressLine progress("rendering", !options.input.quiet && (options.input.json_progress || frames > 30 * 60),
-                        options.input.json_progress ? ProgressLine::Style::Json : ProgressLine::Style::Terminal);
+  ProgressLine progress("rendering", options.input, frames > 30 * 60);
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layout.width, layout.height);
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owned(surface, cairo_surface_destroy);
   // ARGB32 rows are width * 4 bytes (already 4-byte aligned): exactly the BGRA rows the writer sends.
