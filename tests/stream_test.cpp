@@ -285,7 +285,8 @@ std::string s16le(const std::vector<std::int16_t>& pcm) {
 
 testing::CommandResult run_stream_cli(const std::filesystem::path& input, const std::string& args) {
   // Through a pipe that passes the audio on in pieces of 1000 bytes, as a live source would.
-  return testing::run_shell("dd if='" + input.string() + "' bs=1000 status=none | '" VOCALIP_CLI_PATH "' stream " + args);
+  return testing::run_shell("dd if='" + input.string() + "' bs=1000 status=none | '" VOCALIP_CLI_PATH "' stream " +
+                            args);
 }
 
 std::vector<std::string> lines_of(const std::string& text) {

@@ -27,7 +27,8 @@ constexpr double kProgressFromSeconds = 30;
 
 std::string utterance_text(const UtteranceInput& input) {
   if (input.text_file.empty()) {
-    if (input.text.empty()) throw Error("no transcript and no audio: give the audio, --text \"...\" or --text-file FILE (or --labels FILE)");
+    if (input.text.empty())
+      throw Error("no transcript and no audio: give the audio, --text \"...\" or --text-file FILE (or --labels FILE)");
     return input.text;
   }
   return limits::read_limited_file(input.text_file, limits::kTranscriptBytes, "text file");
