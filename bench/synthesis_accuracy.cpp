@@ -253,6 +253,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
   };
   if (auto it = options.find(name); it != options.end())
     *it->second = value;
+  else if (name == "recognition_samples")
+    o.recognition_samples = static_cast<int>(value);
   else if (name == "enforce_bilabial_closure")
     o.motion.enforce_bilabial_closure = value != 0;
   else if (name == "close_bilabials")
@@ -461,7 +463,20 @@ int main(int argc, char** argv) {
     // adaptation sets keep theirs in their videos and are left out). Closure is still at the transcript's p/b/m.
     std::map<const Timeline*, std::filesystem::path> audio_of;
     std::map<const Timeline*, Timeline> recognised;
+    std::map<const UnitModel*, PhoneConfusion> confusion_of;  // a fold's confusions, counted without its left-out speaker
+    bool same_confusion = false;
+    SynthesisOptions as_recognised = ours;
+    as_recognised.recognition_samples = 0;
     if (voice_only) {
+      std::vector<Timeline> training_recognised;
+      for (const TrainingUtterance& u : training)
+        training_recognised.push_back(recognised_timeline(
+            grid / u.speaker / "audio" / (u.id + ".flac"),
+            cache.empty() ? cache : cache / ("recognised_" + u.speaker + "_" + u.id + ".json")));
+      confusion_of[&model] = confusion_without(training, training_recognised, "");
+      same_confusion = confusion_of[&model] == default_phone_confusion();
+      for (const auto& [speaker, fold_model] : fold_models)
+        confusion_of[fold_model.get()] = confusion_without(training, training_recognised, speaker);
       for (const Set& set : sets) {
         if (set.pool != "validation") continue;
         for (const Utterance& u : set.utterances) {
@@ -473,8 +488,14 @@ int main(int argc, char** argv) {
       }
       // Inserted after "this method", offline first.
       methods.insert(methods.begin() + 1,
-                     {Method{"voice only, offline (recognised phones)",
-                             [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, ours); }},
+                     {Method{"voice only, offline (expected lips)",
+                             [&](const Timeline& t, const UnitModel& m) {
+                               SynthesisOptions options = ours;
+                               options.confusion = &confusion_of.at(&m);
+                               return from_synthesis(recognised.at(&t), m, options);
+                             }},
+                      Method{"voice only, offline (phones as recognised)",
+                             [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, as_recognised); }},
                       Method{"voice only, live (150 ms look-ahead)",
                              [&](const Timeline& t, const UnitModel& m) { return from_live_stream(audio_of.at(&t), m, ours, 0.15); }}});
     }
@@ -488,6 +509,10 @@ int main(int argc, char** argv) {
         "whole training split: %zu utterances of %zu speakers, %zu units, %zu bytes, trained in %.1f s, %s)\n",
         training.size(), model.speakers.size(), model.units.size(), serialize_model(model).size(), train_seconds,
         same ? "byte-identical to the embedded default model" : "differs from the embedded default model (retrain it?)");
+    if (voice_only)
+      std::printf("voice only: recognised phones (align/phone_recognition.h); expected lips under the recogniser's confusions, "
+                  "counted on each fold's training speakers (all of them: %s data/recognition/en_confusion.tsv)\n",
+                  same_confusion ? "identical to the embedded" : "differs from the embedded; recount it with scripts/train_phone_confusion.sh");
     std::printf(
         "traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve; pooled rows "
         "z-score each speaker, then pool\n\n");

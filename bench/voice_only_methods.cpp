@@ -11,6 +11,7 @@
 #include "labels/labels.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/blend_weights.h"
+#include "training/phone_confusion_counts.h"
 
 namespace vocalip::bench {
 
@@ -23,6 +24,15 @@ Timeline recognised_timeline(const std::filesystem::path& audio_file, const std:
   Timeline timeline = recognise_phones(load_audio(audio_file));
   if (!cache_file.empty()) write_labels(timeline, cache_file);
   return timeline;
+}
+
+PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training, const std::vector<Timeline>& recognised,
+                                 const std::string& left_out) {
+  PhoneConfusionCounts counts;
+  for (size_t i = 0; i < training.size(); ++i)
+    if (training[i].speaker != left_out && !training[i].timeline.low_confidence)
+      count_phone_confusion(recognised[i], training[i].timeline, counts);
+  return parse_phone_confusion(phone_confusion_tsv(counts, ""), "counted confusions");
 }
 
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,

@@ -3,17 +3,26 @@
 // utterance's audio alone, offline (recognised phones, then synthesis, as `vocalip animate AUDIO` without text)
 // and live (`vocalip stream` without text: 100 ms pieces, the stream's look-ahead).
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "synth/phone_confusion.h"
 #include "synth/synthesize.h"
 #include "synthesis_methods.h"
+#include "training/train.h"
 
 namespace vocalip::bench {
 
 // The phones recognised from the audio file, kept as JSON labels in cache_file if it is not empty (and read from
 // it when it exists).
 Timeline recognised_timeline(const std::filesystem::path& audio_file, const std::filesystem::path& cache_file);
+
+// The recogniser's confusions counted as tools/train_phone_confusion counts them, over the utterances of every
+// speaker but left_out (empty: all) whose alignment is confident; recognised[i] is training[i]'s.
+PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training, const std::vector<Timeline>& recognised,
+                                 const std::string& left_out);
 
 // The live stream's frames without text: trajectory = the frames' lip estimate, shown = sum K_n w_n of their weights.
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,

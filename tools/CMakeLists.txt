@@ -7,3 +7,7 @@ target_compile_options(train_default_model PRIVATE -Wall -Wextra)
 add_executable(make_vrm_head make_vrm_head.cpp)
 target_link_libraries(make_vrm_head PRIVATE vocalip_lib)
 target_compile_options(make_vrm_head PRIVATE -Wall -Wextra)
+
+add_executable(train_phone_confusion train_phone_confusion.cpp)
+target_link_libraries(train_phone_confusion PRIVATE vocalip_lib)
+target_compile_options(train_phone_confusion PRIVATE -Wall -Wextra)

@@ -45,6 +45,7 @@ void check(const StreamOptions& options) {
   }
   if (!(options.history > 0 && options.history <= 60)) fail("stream history must be more than 0 and at most 60 s");
   if (!(options.seam_seconds > 0 && options.seam_seconds <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
+  if (options.live_recognition_samples < 0) fail("live recognition samples must not be negative");
   if (!(options.synthesis.fps >= kMinFps && options.synthesis.fps <= kMaxFps)) {
     std::ostringstream m;
     m << "frame rate " << options.synthesis.fps << " is out of range; give an fps from " << kMinFps << " to " << kMaxFps;
@@ -66,14 +67,17 @@ struct StreamingLipSync::Impl {
   std::vector<double> last_weights;
   LipSample last_lip;
   bool finished = false;
+  bool recognised = false;  // phones from the recogniser: synthesised as expected lips (synth/expected_lip_motion.h)
 
   Impl(const UnitModel& m, const Transcript* transcript, const StreamOptions& o)
       : model(m), language(transcript ? transcript->language : Language::English), options(o) {
     check(options);
-    if (transcript)
+    if (transcript) {
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
-    else
+    } else {
       phone_source = std::make_unique<StreamingRecogniser>(options.aligner);
+      recognised = true;
+    }
     for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
     for (const BlendTarget& t : options.synthesis.extra_targets) targets.push_back(t.name);
     block.reserve(kBlock);
@@ -91,6 +95,7 @@ struct StreamingLipSync::Impl {
     StreamPhones phones = phone_source->phones(since);
     Timeline timeline;
     timeline.language = language;
+    timeline.recognised = recognised;
     auto& segments = phones.segments;
     if (segments.empty()) return timeline;
     if (finished) {
@@ -130,6 +135,7 @@ struct StreamingLipSync::Impl {
     // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
     synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;
     synthesis.motion.rest_at_end = synthesis.blend.rest_at_end = finished;
+    synthesis.recognition_samples = options.live_recognition_samples;
     std::vector<std::vector<double>> weights(targets.size());
     std::vector<LipSample> lip;
     if (!timeline.segments.empty() && has_vowel(timeline)) {
@@ -238,6 +244,7 @@ double StreamingLipSync::received_seconds() const { return double(impl_->receive
 Timeline StreamingLipSync::timeline() const {
   Timeline timeline;
   timeline.language = impl_->language;
+  timeline.recognised = impl_->recognised;
   StreamPhones phones = impl_->phone_source->phones(0);
   for (PhoneSegment& s : phones.segments)
     if (s.start < phones.committed_until) timeline.segments.push_back(std::move(s));

@@ -43,6 +43,10 @@ struct StreamOptions {
   double seam_seconds = 0.05;  // s: how fast a new window's result takes over from the frames already out
   SynthesisOptions synthesis;  // fps, rig targets and the synthesis stage's own options
   AlignerOptions aligner;
+  // Without a transcript, each window's expected lips are the mean of this many draws (SynthesisOptions::
+  // recognition_samples, which offline synthesis uses): fewer than offline, since a window is synthesised anew for
+  // every piece of audio.
+  int live_recognition_samples = 8;
 };
 
 struct StreamFrame {

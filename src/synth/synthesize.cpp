@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "phones/phone_set.h"
+#include "synth/expected_lip_motion.h"
 
 namespace vocalip {
 namespace {
@@ -62,7 +63,14 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
     result.reproduction = reproduce_lips(result.weights, result.targets);
     return result;
   }
-  result.motion = estimate_lip_motion(timeline, model, options.motion);
+  if (options.recognition_samples < 0) throw Error("internal: recognition_samples must not be negative");
+  // The confusions are counted for the English recogniser (a Japanese timeline's phones are Japanese ones).
+  if (timeline.recognised && timeline.language == Language::English && options.recognition_samples > 0)
+    result.motion = expected_lip_motion(timeline, model, options.motion,
+                                        options.confusion ? *options.confusion : default_phone_confusion(),
+                                        options.recognition_samples);
+  else
+    result.motion = estimate_lip_motion(timeline, model, options.motion);
   const double duration = timeline.segments.back().end;
   BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(timeline, model), result.targets,
                                    options.fps, duration, options.blend);

@@ -9,6 +9,7 @@
 #include "synth/blend_weights.h"
 #include "synth/lip_motion.h"
 #include "synth/lip_trajectory.h"
+#include "synth/phone_confusion.h"
 #include "synth/weight_track.h"
 
 namespace vocalip {
@@ -23,6 +24,11 @@ struct SynthesisOptions {
   // Rig shapes beyond the five vowels, e.g. {"closed", {0, -0.05}, {"bilabial"}} or a f/v shape on
   // "labiodental" segments. Their weights follow the vowels' in the track.
   std::vector<BlendTarget> extra_targets;
+  // A recognised English timeline (Timeline::recognised) gets the lips expected under the recogniser's confusions
+  // (synth/expected_lip_motion.h): the mean of this many draws; 0 takes its phones as they are. confusion: null
+  // for the embedded English table (default_phone_confusion()); phones it has no row for are kept as they are.
+  int recognition_samples = 64;
+  const PhoneConfusion* confusion = nullptr;
 };
 
 struct SynthesisResult {

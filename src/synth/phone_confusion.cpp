@@ -1,0 +1,47 @@
+#include "synth/phone_confusion.h"
+
+#include <charconv>
+
+#include "core/embedded_data.h"
+#include "core/error.h"
+#include "core/tsv.h"
+
+namespace vocalip {
+
+PhoneConfusion parse_phone_confusion(std::string_view tsv, std::string_view source) {
+  std::map<std::string, std::vector<std::pair<std::string, long>>, std::less<>> counts;
+  for (const auto& row : parse_tsv(tsv)) {
+    auto fail = [&](const std::string& what) {
+      throw Error(std::string(source) + " line " + std::to_string(row.line) + ": " + what);
+    };
+    if (row.fields.size() != 3) fail("expected 3 tab-separated fields: recognised spoken count");
+    const std::string& count = row.fields[2];
+    long n = 0;
+    auto [end, error] = std::from_chars(count.data(), count.data() + count.size(), n);
+    if (error != std::errc() || end != count.data() + count.size() || n <= 0)
+      fail("count '" + count + "' is not a positive integer");
+    if (row.fields[0].empty() || row.fields[1].empty()) fail("empty phone name");
+    auto& outcomes = counts[row.fields[0]];
+    for (const auto& [phone, m] : outcomes)
+      if (phone == row.fields[1]) fail("'" + row.fields[0] + "' recognised as '" + phone + "' is listed twice");
+    outcomes.emplace_back(row.fields[1], n);
+  }
+  PhoneConfusion confusion;
+  for (const auto& [recognised, row] : counts) {
+    double total = 0;
+    for (const auto& [phone, n] : row) total += double(n);
+    std::vector<PhoneConfusion::Outcome>& outcomes = confusion.given[recognised];
+    for (const auto& [phone, n] : row) outcomes.push_back({phone, double(n) / total});
+  }
+  return confusion;
+}
+
+const PhoneConfusion& default_phone_confusion() {
+  static const PhoneConfusion confusion = [] {
+    auto text = embedded_file("recognition/en_confusion.tsv");
+    return text ? parse_phone_confusion(*text, "recognition/en_confusion.tsv") : PhoneConfusion{};
+  }();
+  return confusion;
+}
+
+}  // namespace vocalip

@@ -1,0 +1,30 @@
+#pragma once
+// What the phone recogniser's phones stand for: for each recognised phone, how often the phone really spoken
+// (the forced alignment with the transcript, at the recognised segment's middle) is each phone. Counted on the
+// GRID training split (tools/train_phone_confusion, data/recognition/en_confusion.tsv) and used by synthesis of
+// recognised timelines (synth/expected_lip_motion.h).
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vocalip {
+
+struct PhoneConfusion {
+  struct Outcome {
+    std::string phone;   // spoken
+    double probability;  // given the recognised phone; a row's outcomes sum to 1
+    bool operator==(const Outcome&) const = default;
+  };
+  std::map<std::string, std::vector<Outcome>, std::less<>> given;  // recognised phone -> outcomes, by phone name
+  bool operator==(const PhoneConfusion&) const = default;
+};
+
+// Parses rows "recognised<TAB>spoken<TAB>count" (count a positive integer; '#' starts a comment). Throws Error
+// naming source and line for a malformed row.
+PhoneConfusion parse_phone_confusion(std::string_view tsv, std::string_view source);
+
+// English: data/recognition/en_confusion.tsv, parsed on first use. Empty if this build has none embedded.
+const PhoneConfusion& default_phone_confusion();
+
+}  // namespace vocalip
