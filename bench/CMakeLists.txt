@@ -31,3 +31,8 @@ target_compile_definitions(stream_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAULT="
 add_executable(stream_soak stream_soak.cpp)
 target_link_libraries(stream_soak PRIVATE vocalip_lib)
 target_compile_definitions(stream_soak PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
+
+# Japanese lip sync from the voice alone against the same with the transcript, on ja-speech: one table.
+add_executable(japanese_voice_only japanese_voice_only.cpp)
+target_link_libraries(japanese_voice_only PRIVATE vocalip_lib)
+target_compile_definitions(japanese_voice_only PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")

@@ -1,17 +1,19 @@
 #pragma once
 // The phone timeline of a recording without its transcript: the live phone recogniser (streaming_recogniser.h)
-// run over the whole of it, so offline and live recognise the same way. English phones (ARPAbet) whatever the
-// language spoken: the lips need the vowels and the consonant groups, not the words. Less accurate than forced
-// alignment with the transcript: see README "Without a transcript".
+// run over the whole of it, so offline and live recognise the same way. The phones of the language asked for
+// (English: ARPAbet; Japanese: Japanese phones found with Japanese phonotactics through the English acoustic
+// phones that align Japanese): the lips need the vowels and the consonant groups, not the words. Less accurate
+// than forced alignment with the transcript: see README "Without a transcript".
 #include "align/aligner.h"
 #include "audio/audio.h"
 #include "core/timeline.h"
 
 namespace vocalip {
 
-// Segments contiguous from 0 to the audio's end (pauses "sil"), words empty, Timeline::recognised set. Audio at
+// Segments contiguous from 0 to the audio's end (pauses "sil"), words empty, Timeline::recognised and language set. Audio at
 // another rate than 16 kHz is resampled. progress as Aligner::align's. Throws Error if the audio is empty or
 // the recogniser's model files are missing.
-Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}, const Progress& progress = {});
+Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}, const Progress& progress = {},
+                          Language language = Language::English);
 
 }  // namespace vocalip

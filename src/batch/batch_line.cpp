@@ -105,7 +105,8 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
   if (!line.audio.empty() && line.text.empty() && line.text_file.empty()) {
     Audio audio = load_audio(line.audio);
     duration = audio.duration();
-    timeline = recognise_phones(audio);
+    // Without text there is no script to tell the language by: auto recognises English phones.
+    timeline = recognise_phones(audio, {}, {}, choose_language(line.lang, ""));
     return export_bytes(animation_of(std::move(timeline), duration, resources), format, export_options);
   }
   Language language = choose_language(line.lang, text);

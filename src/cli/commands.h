@@ -52,6 +52,14 @@ struct Utterance {
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt);
 
+// --lang's help: what it means with a transcript and without one.
+inline constexpr const char* kLanguageHelp =
+    "Language: en, ja or auto (by the text's script: Japanese if it has kana or kanji). Without a transcript, the "
+    "phones recognised: ja Japanese; en and auto English";
+
+// The language whose phones are recognised without a transcript: --lang's, auto (no script to tell) English.
+Language recognition_language(const std::string& lang);
+
 // The transcript of --text or --text-file in the language of --lang, read by its front end.
 Transcript transcript_of(const UtteranceInput& input);
 

@@ -41,6 +41,8 @@ Transcript read_transcript(const std::string& text, Language language) {
 
 }  // namespace
 
+Language recognition_language(const std::string& lang) { return choose_language(lang, ""); }
+
 Transcript transcript_of(const UtteranceInput& input) {
   const std::string text = utterance_text(input);
   return read_transcript(text, choose_language(input.lang, text));
@@ -91,8 +93,7 @@ void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_l
     auto* labels = command.add_option("--labels", input.labels, "Phone labels (.lab, .TextGrid, .json) instead of alignment");
     labels->excludes(text)->excludes(text_file);
   }
-  command.add_option("--lang", input.lang, "Language of the text: en, ja or auto (by script)")
-      ->check(CLI::IsMember({"en", "ja", "auto"}));
+  command.add_option("--lang", input.lang, kLanguageHelp)->check(CLI::IsMember({"en", "ja", "auto"}));
   command.add_flag("-q,--quiet", input.quiet, "No progress or warnings on stderr");
   command
       .add_option_function<std::string>(
@@ -110,14 +111,18 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     return utterance;
   }
   if (audio && input.text.empty() && input.text_file.empty()) {
-    // No transcript: the phones are recognised from the voice (English phones, whatever --lang says).
+    // No transcript: the phones are recognised from the voice, in the language of --lang (auto has no script
+    // to tell it by: English).
+    const Language language = recognition_language(input.lang);
     if (!input.quiet)
-      warn("no transcript, so the phones are recognised from the voice alone; a transcript (--text, --text-file) gives "
-           "better lips",
+      warn(std::string("no transcript, so ") + (language == Language::Japanese ? "Japanese" : "English") +
+               " phones are recognised from the voice alone" +
+               (input.lang == "ja" || input.lang == "en" ? "" : " (--lang ja for Japanese)") +
+               "; a transcript (--text, --text-file) gives better lips",
            input.json_progress, "note");
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
-    utterance.timeline = recognise_phones(*audio, {}, std::ref(progress));
+    utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
     return utterance;
   }
   std::string text = utterance_text(input);

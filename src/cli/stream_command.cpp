@@ -59,6 +59,7 @@ int run_stream(const StreamCommandOptions& options) {
   stream_options.synthesis.fps = options.fps;
   // Without a transcript, the phones come from recognition.
   const bool with_text = !options.input.text.empty() || !options.input.text_file.empty();
+  stream_options.recognised_language = recognition_language(options.input.lang);
   StreamingLipSync sync = with_text ? StreamingLipSync(chosen_model.get(), transcript_of(options.input), stream_options)
                                     : StreamingLipSync(chosen_model.get(), stream_options);
   const bool csv = options.format == "csv";
@@ -107,8 +108,7 @@ Run add_stream_command(CLI::App& app) {
   auto* text = command->add_option("--text", options->input.text, "Transcript (without one, phones are recognised: less accurate)");
   auto* text_file = command->add_option("--text-file", options->input.text_file, "Transcript file (UTF-8)");
   text->excludes(text_file);
-  command->add_option("--lang", options->input.lang, "Language of the text: en, ja or auto (by script)")
-      ->check(CLI::IsMember({"en", "ja", "auto"}));
+  command->add_option("--lang", options->input.lang, kLanguageHelp)->check(CLI::IsMember({"en", "ja", "auto"}));
   command->add_option("--lookahead", options->lookahead, "Seconds of audio after a frame before it is out (0 to 2)")
       ->capture_default_str();
   command->add_option("--fps", options->fps, "Output frame rate (1 to 240)")->capture_default_str();

@@ -68,12 +68,12 @@ struct StreamingLipSync::Impl {
   bool finished = false;
 
   Impl(const UnitModel& m, const Transcript* transcript, const StreamOptions& o)
-      : model(m), language(transcript ? transcript->language : Language::English), options(o) {
+      : model(m), language(transcript ? transcript->language : o.recognised_language), options(o) {
     check(options);
     if (transcript)
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
     else
-      phone_source = std::make_unique<StreamingRecogniser>(options.aligner);
+      phone_source = std::make_unique<StreamingRecogniser>(options.aligner, options.recognised_language);
     for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
     for (const BlendTarget& t : options.synthesis.extra_targets) targets.push_back(t.name);
     block.reserve(kBlock);

@@ -43,6 +43,7 @@ struct StreamOptions {
   double seam_seconds = 0.05;  // s: how fast a new window's result takes over from the frames already out
   SynthesisOptions synthesis;  // fps, rig targets and the synthesis stage's own options
   AlignerOptions aligner;
+  Language recognised_language = Language::English;  // without a transcript: the phones recognised
 };
 
 struct StreamFrame {
@@ -56,7 +57,7 @@ class StreamingLipSync {
  public:
   // Throws Error for options out of range, a transcript without phones, and what synthesize() rejects.
   StreamingLipSync(const UnitModel& model, const Transcript& transcript, const StreamOptions& options = {});
-  // Without a transcript: phones by recognition (English phones, whatever the language).
+  // Without a transcript: phones by recognition, of options.recognised_language.
   explicit StreamingLipSync(const UnitModel& model, const StreamOptions& options = {});
   ~StreamingLipSync();
   StreamingLipSync(StreamingLipSync&&) noexcept;

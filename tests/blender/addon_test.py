@@ -285,7 +285,7 @@ class AddonTest(unittest.TestCase):
         self.scene.vocalip.text_source = "NONE"
         result, error = run_operator()
         self.assertEqual(result, {"FINISHED"}, error)
-        self.assertIn("the phones are recognised from the voice alone", self.scene.vocalip.message)
+        self.assertIn("English phones are recognised from the voice alone", self.scene.vocalip.message)
         self.assertFalse(self.scene.vocalip.message_is_error)
         reference = reference_weights(WAV, text_file=None)
         self.assertTrue(reference["recognised"])

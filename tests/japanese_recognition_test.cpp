@@ -1,0 +1,176 @@
+// Japanese phones from the voice alone (`--lang ja` without a transcript): Japanese phonotactics over the English
+// acoustic phones (data/phones/ja_phones.arpa), the phones found mapped back to Japanese ones, offline and live.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "align/aligner.h"
+#include "align/phone_recognition.h"
+#include "audio/audio.h"
+#include "model/default_model.h"
+#include "phones/phone_set.h"
+#include "stream/streaming_lip_sync.h"
+#include "synth/synthesize.h"
+#include "test_support.h"
+#include "text/japanese.h"
+
+namespace vocalip {
+namespace {
+
+using testing::shared_data;
+
+std::string quoted_path(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+// "Hello. Today is fine weather, isn't it. Every day I eat bread." in kana (espeak-ng's Japanese voice reads
+// kana, not kanji): five vowels, and m, p, b.
+constexpr const char* kKanaSentence = "こんにちは。きょうは いい てんき ですね。まいにち ぱんを たべます。";
+
+// Japanese speech synthesised by espeak-ng at test time (16 kHz).
+Audio espeak_japanese(const testing::TempDir& dir) {
+  const std::filesystem::path wav = dir / "ja.wav";
+  const testing::CommandResult made =
+      testing::run_shell("espeak-ng -v ja -s 150 -w " + quoted_path(wav) + " '" + kKanaSentence + "'");
+  EXPECT_EQ(made.exit_code, 0) << made.err;
+  const Audio audio = load_audio(wav);
+  return to_mono_resampled(audio.samples, 1, audio.sample_rate);
+}
+
+bool is_vowel(const Timeline& t, size_t i) {
+  return phone_set(Language::Japanese).at(t.segments[i].phone).kind == PhoneKind::Vowel;
+}
+
+// Every phone is one of the Japanese phone set; returns how many segments are vowels and how many bilabials.
+std::pair<size_t, size_t> expect_japanese_phones(const Timeline& timeline) {
+  EXPECT_EQ(timeline.language, Language::Japanese);
+  size_t vowels = 0, bilabials = 0;
+  for (size_t i = 0; i < timeline.segments.size(); ++i) {
+    EXPECT_NE(phone_set(Language::Japanese).find(timeline.segments[i].phone), nullptr) << timeline.segments[i].phone;
+    if (!phone_set(Language::Japanese).find(timeline.segments[i].phone)) continue;
+    vowels += is_vowel(timeline, i);
+    bilabials += lip_group(timeline, i) == "bilabial";
+  }
+  return {vowels, bilabials};
+}
+
+TEST(JapaneseRecognition, DerivedPhoneModelIsByteIdenticalToTheCommittedOne) {
+  VOCALIP_REQUIRE_SHARED_DATA("jsut-label-monophone/jsut_basic5000_monophone_align.tsv");
+  const testing::CommandResult check = testing::run_shell(
+      "VOCALIP_JSUT_ALIGN=" + quoted_path(shared_data() / "jsut-label-monophone/jsut_basic5000_monophone_align.tsv") +
+      " python3 " + quoted_path(std::filesystem::path(VOCALIP_SOURCE_DIR) / "scripts/derive_ja_phone_lm.py") + " --check");
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST(JapaneseRecognition, SilenceIsOnePauseAndTheMouthStaysAtRest) {
+  Audio silence;
+  silence.samples.assign(3 * kAlignSampleRate, 0.0f);
+  const Timeline timeline = recognise_phones(silence, {}, {}, Language::Japanese);
+  EXPECT_TRUE(timeline.recognised);
+  EXPECT_EQ(timeline.language, Language::Japanese);
+  ASSERT_FALSE(timeline.segments.empty());
+  for (const PhoneSegment& s : timeline.segments) EXPECT_EQ(s.phone, kPause);
+  const SynthesisResult result = synthesize(timeline, default_model());
+  for (const auto& weights : result.weights.weights)
+    for (double w : weights) EXPECT_EQ(w, 0.0);
+}
+
+TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
+  testing::TempDir dir;
+  const Audio audio = espeak_japanese(dir);
+  const Timeline timeline = recognise_phones(audio, {}, {}, Language::Japanese);
+  EXPECT_TRUE(timeline.recognised);
+  const auto [vowels, bilabials] = expect_japanese_phones(timeline);
+  // 24 morae, every one with its vowel; まいにち ぱん たべます: m, p, b, m (recognised: one of them).
+  EXPECT_GE(vowels, 15u);
+  EXPECT_GE(bilabials, 1u);
+  // English recognition of the same audio finds ARPAbet phones, which are no Japanese ones.
+  const Timeline english = recognise_phones(audio);
+  EXPECT_TRUE(std::any_of(english.segments.begin(), english.segments.end(),
+                          [](const PhoneSegment& s) { return !phone_set(Language::Japanese).find(s.phone); }));
+}
+
+// The share of the aligned timeline's vowel frames (10 ms) where the recognised one has the same vowel.
+std::pair<size_t, size_t> vowel_frames_agreeing(const Timeline& aligned, const Timeline& recognised) {
+  size_t frames = 0, agree = 0, j = 0;
+  for (size_t i = 0; i < aligned.segments.size(); ++i) {
+    if (!is_vowel(aligned, i)) continue;
+    for (double t = aligned.segments[i].start + 0.005; t < aligned.segments[i].end; t += 0.01) {
+      while (j + 1 < recognised.segments.size() && recognised.segments[j].end <= t) ++j;
+      ++frames;
+      agree += lip_group(recognised, j) == lip_group(aligned, i);
+    }
+  }
+  return {agree, frames};
+}
+
+// Real recordings (Common Voice ja): the recognised vowels are the forced alignment's on about half of its vowel
+// frames, more often than English recognition's of the same audio.
+TEST(JapaneseRecognition, RealSpeechVowelsAgreeWithTheAlignment) {
+  VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
+  const std::filesystem::path dir = shared_data() / "ja-speech/commonvoice-ja-beatrice-trainer";
+  Aligner aligner;
+  JapaneseFrontEnd front_end;
+  size_t frames = 0, japanese = 0, english = 0;
+  for (const char* id : {"common_voice_ja_38833628", "common_voice_ja_38843402", "common_voice_ja_38852485"}) {
+    const Audio audio = load_audio(dir / (std::string(id) + ".flac"));
+    const Timeline aligned = aligner.align(audio, front_end.read(testing::read_file(dir / (std::string(id) + ".txt"))));
+    const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
+    expect_japanese_phones(recognised);
+    const auto [agree, vowel_frames] = vowel_frames_agreeing(aligned, recognised);
+    japanese += agree, frames += vowel_frames;
+    english += vowel_frames_agreeing(aligned, recognise_phones(audio)).first;
+  }
+  std::printf("the alignment's vowel frames with that vowel recognised: Japanese %.3f, English %.3f (%zu frames)\n",
+              double(japanese) / double(frames), double(english) / double(frames), frames);
+  EXPECT_GE(double(japanese) / double(frames), 0.45);  // measured 0.518
+  EXPECT_GT(japanese, english);
+}
+
+TEST(JapaneseRecognition, TheStreamWithoutTextGivesJapanesePhones) {
+  testing::TempDir dir;
+  const Audio audio = espeak_japanese(dir);
+  std::vector<std::int16_t> pcm(audio.samples.size());
+  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
+                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  StreamOptions options;
+  options.recognised_language = Language::Japanese;
+  StreamingLipSync sync(default_model(), options);
+  size_t frames = 0;
+  for (size_t i = 0; i < pcm.size(); i += 1600)
+    frames += sync.push(std::span(pcm).subspan(i, std::min<size_t>(1600, pcm.size() - i))).size();
+  frames += sync.finish().size();
+  EXPECT_EQ(frames, size_t(std::floor(audio.duration() * 30 + 1e-9)) + 1);
+  const auto [vowels, bilabials] = expect_japanese_phones(sync.timeline());
+  EXPECT_GE(vowels, 15u);
+  EXPECT_GE(bilabials, 2u);
+}
+
+TEST(JapaneseRecognition, TheCliRecognisesJapanesePhonesWithLangJaAndSaysWhichLanguage) {
+  testing::TempDir dir;
+  const std::filesystem::path wav = dir / "ja.wav";
+  ASSERT_EQ(testing::run_shell("espeak-ng -v ja -s 150 -w " + quoted_path(wav) + " '" + kKanaSentence + "'").exit_code, 0);
+  testing::CommandResult result = testing::run_cli("align " + quoted_path(wav) + " --lang ja -o -");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err.rfind("vocalip: note: no transcript, so Japanese phones are recognised", 0), 0u) << result.err;
+  const nlohmann::json timeline = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(timeline.at("recognised").get<bool>());
+  size_t vowels = 0;
+  for (const auto& p : timeline.at("phonemes")) {
+    const std::string phone = p.at("phone");
+    ASSERT_NE(phone_set(Language::Japanese).find(phone), nullptr) << phone;
+    vowels += phone_set(Language::Japanese).at(phone).kind == PhoneKind::Vowel;
+  }
+  EXPECT_GE(vowels, 15u);
+
+  // auto has no script to read without text: English, and the note says so.
+  result = testing::run_cli("align " + quoted_path(wav) + " -o -");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err.rfind("vocalip: note: no transcript, so English phones are recognised", 0), 0u) << result.err;
+  EXPECT_NE(result.err.find("--lang ja"), std::string::npos) << result.err;
+}
+
+}  // namespace
+}  // namespace vocalip
