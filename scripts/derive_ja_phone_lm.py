@@ -15,6 +15,9 @@ alignment maps it:
 - JSUT does not mark devoicing: i and u between voiceless consonants, where Open JTalk devoices them, are the
   devoiced vowels I and U (IH, UH).
 - pau, sil and cl are pauses (SIL).
+(Measured on ja-speech, bench/japanese_voice_only.cpp: without the devoiced vowels the weights' r is 0.317
+against 0.333; letting each vowel be either of two English vowels, AA/AH, IY/IH, UW/UH, EY/EH, OW/AO, is no
+better: 39.7 % of the dominant vowels against 40.5 %.)
 English phones that Japanese never uses are left out. (PocketSphinx's allphone search cannot leave them out of
 the search: it scores a phone missing from the model as its pause, SIL; and listed with a tiny probability, they
 collapsed its search to a couple of phones a recording, measured. The recognised ones are mapped to the nearest

@@ -77,6 +77,20 @@ TEST(JapaneseRecognition, SilenceIsOnePauseAndTheMouthStaysAtRest) {
     for (double w : weights) EXPECT_EQ(w, 0.0);
 }
 
+TEST(JapaneseRecognition, NoiseIsTheMouthAtRest) {
+  testing::TempDir dir;
+  for (const char* volume : {"0.002", "0.3"}) {  // room tone, and loud white noise
+    const std::filesystem::path noise = dir / (std::string("noise") + volume + ".wav");
+    ASSERT_EQ(testing::run_shell("sox -n -r 16000 -c 1 " + quoted_path(noise) + " synth 2 whitenoise vol " + volume).exit_code, 0);
+    const testing::CommandResult result = testing::run_cli("animate " + quoted_path(noise) + " --lang ja -q -o -");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json weights = nlohmann::json::parse(result.out);
+    EXPECT_EQ(weights.at("weights").at("a").size(), 61u);
+    for (const auto& [target, values] : weights.at("weights").items())
+      for (double w : values) ASSERT_EQ(w, 0.0) << target << " " << volume;
+  }
+}
+
 TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
   testing::TempDir dir;
   const Audio audio = espeak_japanese(dir);
@@ -146,6 +160,22 @@ TEST(JapaneseRecognition, TheStreamWithoutTextGivesJapanesePhones) {
   const auto [vowels, bilabials] = expect_japanese_phones(sync.timeline());
   EXPECT_GE(vowels, 15u);
   EXPECT_GE(bilabials, 2u);
+}
+
+// vocalip stream --lang ja without text: Japanese recognition, so other frames than English recognition's.
+TEST(JapaneseRecognition, TheStreamCommandTakesLangJaWithoutText) {
+  testing::TempDir dir;
+  const std::string pcm = "espeak-ng -v ja -s 150 --stdout '" + std::string(kKanaSentence) +
+                          "' | sox -t wav - -t raw -r 16000 -e signed -b 16 -c 1 - | " + quoted_path(VOCALIP_CLI_PATH) +
+                          " stream";
+  const testing::CommandResult japanese = testing::run_shell(pcm + " --lang ja"),
+                               english = testing::run_shell(pcm + " --lang en");
+  ASSERT_EQ(japanese.exit_code, 0) << japanese.err;
+  ASSERT_EQ(english.exit_code, 0) << english.err;
+  EXPECT_EQ(japanese.err, "");
+  EXPECT_EQ(std::count(japanese.out.begin(), japanese.out.end(), '\n'), std::count(english.out.begin(), english.out.end(), '\n'));
+  EXPECT_GT(std::count(japanese.out.begin(), japanese.out.end(), '\n'), 100);  // 30 fps, about 5 s
+  EXPECT_NE(japanese.out, english.out);
 }
 
 TEST(JapaneseRecognition, TheCliRecognisesJapanesePhonesWithLangJaAndSaysWhichLanguage) {
