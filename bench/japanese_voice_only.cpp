@@ -6,7 +6,8 @@
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
 // transcript, then synthesis with the built-in model at 30 fps); it is compared with `vocalip animate AUDIO`
 // without the text, recognising English phones with the en-us phone model (what it did before --lang ja took
-// effect without text) and Japanese ones (`--lang ja`). Per utterance and pooled over all:
+// effect without text) and Japanese ones (`--lang ja`), and with `vocalip stream --lang ja` without the text (100 ms
+// pieces, the default look-ahead of 150 ms). Per utterance and pooled over all:
 // - vowel: on speech frames (where the reference's weights are not at rest: some weight above kRest), the share
 //   where the frame's dominant vowel (the largest weight, or rest if none is above kRest) is the reference's;
 // - r: Pearson r of the weights, all five vowels' pooled, over the speech frames;
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -30,6 +32,8 @@
 #include "core/input_limits.h"
 #include "model/default_model.h"
 #include "phones/phone_set.h"
+#include "stream/streaming_lip_sync.h"
+#include "synth/blend_weights.h"
 #include "synth/synthesize.h"
 #include "text/japanese.h"
 
@@ -70,7 +74,37 @@ int dominant(const WeightTrack& w, size_t k) {
   return best;
 }
 
-Scores score(const Timeline& aligned, const SynthesisResult& reference, const SynthesisResult& voice_only) {
+// The voice-only estimate: its weights and the lips they show.
+struct Estimate {
+  WeightTrack weights;
+  LipTrajectory shown;
+};
+
+Estimate offline(const Timeline& timeline, const UnitModel& model) {
+  SynthesisResult result = synthesize(timeline, model);
+  return {std::move(result.weights), std::move(result.reproduction)};
+}
+
+Estimate live(const Audio& audio, const UnitModel& model) {
+  std::vector<std::int16_t> pcm(audio.samples.size());
+  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
+                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  StreamOptions options;
+  options.recognised_language = Language::Japanese;
+  StreamingLipSync sync(model, options);
+  Estimate e{{options.synthesis.fps, sync.targets(), std::vector<std::vector<double>>(sync.targets().size())}, {}};
+  auto add = [&e](const std::vector<StreamFrame>& frames) {
+    for (const StreamFrame& f : frames)
+      for (size_t n = 0; n < f.weights.size(); ++n) e.weights.weights[n].push_back(f.weights[n]);
+  };
+  constexpr size_t kPiece = kAlignSampleRate / 10;
+  for (size_t i = 0; i < pcm.size(); i += kPiece) add(sync.push(std::span(pcm).subspan(i, std::min(kPiece, pcm.size() - i))));
+  add(sync.finish());
+  e.shown = reproduce_lips(e.weights, vowel_blend_targets(model));
+  return e;
+}
+
+Scores score(const Timeline& aligned, const SynthesisResult& reference, const Estimate& voice_only) {
   Scores s;
   const WeightTrack& ref = reference.weights;
   const WeightTrack& est = voice_only.weights;
@@ -89,9 +123,8 @@ Scores score(const Timeline& aligned, const SynthesisResult& reference, const Sy
     const double from = aligned.segments[i].start - kClosureToleranceSeconds,
                  to = aligned.segments[i].end + kClosureToleranceSeconds;
     bool shut = false;
-    for (size_t k = size_t(std::max(0.0, std::ceil(from * fps))); k < voice_only.reproduction.samples.size() && k / fps <= to;
-         ++k)
-      shut = shut || voice_only.reproduction.samples[k].height <= kRigClosedHeight;
+    for (size_t k = size_t(std::max(0.0, std::ceil(from * fps))); k < voice_only.shown.samples.size() && k / fps <= to; ++k)
+      shut = shut || voice_only.shown.samples[k].height <= kRigClosedHeight;
     s.closed += shut;
   }
   return s;
@@ -111,12 +144,14 @@ std::string fixed(double v) {
   return buffer;
 }
 
-void print_row(const std::string& name, double seconds, const Scores& english, const Scores& japanese) {
-  std::printf("| %s | %.1f | %zu | %s | %s | %s | %s | %zu | %s | %s |\n", name.c_str(), seconds, english.speech_frames,
-              percent(english.vowel_agrees, english.speech_frames).c_str(),
-              percent(japanese.vowel_agrees, japanese.speech_frames).c_str(), fixed(english.weights.r()).c_str(),
-              fixed(japanese.weights.r()).c_str(), english.bilabials, percent(english.closed, english.bilabials).c_str(),
-              percent(japanese.closed, japanese.bilabials).c_str());
+// One row: the English-recognition, Japanese and Japanese live scores.
+void print_row(const std::string& name, double seconds, const Scores (&s)[3]) {
+  std::printf("| %s | %.1f | %zu |", name.c_str(), seconds, s[0].speech_frames);
+  for (const Scores& x : s) std::printf(" %s |", percent(x.vowel_agrees, x.speech_frames).c_str());
+  for (const Scores& x : s) std::printf(" %s |", fixed(x.weights.r()).c_str());
+  std::printf(" %zu |", s[0].bilabials);
+  for (const Scores& x : s) std::printf(" %s |", percent(x.closed, x.bilabials).c_str());
+  std::printf("\n");
 }
 
 std::vector<std::filesystem::path> utterances(const std::filesystem::path& dir) {
@@ -135,29 +170,30 @@ int run(const std::filesystem::path& dir) {
   JapaneseFrontEnd front_end;
   Aligner aligner;
   const UnitModel& model = default_model();
-  Scores all_english, all_japanese;
+  Scores all[3];
   double audio_seconds = 0, recognition_seconds = 0;
   std::printf(
-      "| utterance | s | speech frames | vowel, en-us phone LM | vowel, --lang ja | r, en-us | r, ja | m/b/p | closed, en-us | "
-      "closed, ja |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+      "| utterance | s | speech frames | vowel: en-us LM | ja | ja live | r: en-us LM | ja | ja live | m/b/p | closed: en-us LM "
+      "| ja "
+      "| ja live |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::filesystem::path& file : files) {
     const Audio audio = load_audio(file);
     const std::string text =
         limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
     const Timeline aligned = aligner.align(audio, front_end.read(text));
     const SynthesisResult reference = synthesize(aligned, model);
-    const SynthesisResult english = synthesize(recognise_phones(audio), model);
+    const Estimate english = offline(recognise_phones(audio), model);
     const auto start = std::chrono::steady_clock::now();
     const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
     recognition_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     audio_seconds += audio.duration();
-    const SynthesisResult japanese = synthesize(recognised, model);
-    const Scores e = score(aligned, reference, english), j = score(aligned, reference, japanese);
-    print_row(file.stem().string(), audio.duration(), e, j);
-    all_english.add(e), all_japanese.add(j);
+    const Scores scores[3] = {score(aligned, reference, english), score(aligned, reference, offline(recognised, model)),
+                              score(aligned, reference, live(audio, model))};
+    print_row(file.stem().string(), audio.duration(), scores);
+    for (int m = 0; m < 3; ++m) all[m].add(scores[m]);
   }
-  print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all_english, all_japanese);
+  print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all);
   std::printf("\n--lang ja recognition: real-time factor %.4f (%.1f s of audio)\n", recognition_seconds / audio_seconds,
               audio_seconds);
   return 0;
