@@ -81,7 +81,8 @@ TEST(JapaneseRecognition, NoiseIsTheMouthAtRest) {
   testing::TempDir dir;
   for (const char* volume : {"0.002", "0.3"}) {  // room tone, and loud white noise
     const std::filesystem::path noise = dir / (std::string("noise") + volume + ".wav");
-    ASSERT_EQ(testing::run_shell("sox -n -r 16000 -c 1 " + quoted_path(noise) + " synth 2 whitenoise vol " + volume).exit_code, 0);
+    ASSERT_EQ(testing::run_shell("sox -n -r 16000 -c 1 " + quoted_path(noise) + " synth 2 whitenoise vol " + volume).exit_code,
+              0);
     const testing::CommandResult result = testing::run_cli("animate " + quoted_path(noise) + " --lang ja -q -o -");
     ASSERT_EQ(result.exit_code, 0) << result.err;
     const nlohmann::json weights = nlohmann::json::parse(result.out);
@@ -200,6 +201,29 @@ TEST(JapaneseRecognition, TheCliRecognisesJapanesePhonesWithLangJaAndSaysWhichLa
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err.rfind("vocalip: note: no transcript, so English phones are recognised", 0), 0u) << result.err;
   EXPECT_NE(result.err.find("--lang ja"), std::string::npos) << result.err;
+}
+
+// batch: a manifest line without text recognises the phones of its lang column (auto: English).
+TEST(JapaneseRecognition, BatchLinesWithoutTextRecogniseTheirLanguage) {
+  testing::TempDir dir;
+  const std::filesystem::path wav = dir / "ja.wav";
+  ASSERT_EQ(testing::run_shell("espeak-ng -v ja -s 150 -w " + quoted_path(wav) + " '" + kKanaSentence + "'").exit_code, 0);
+  testing::write_file(dir / "lines.csv", "audio,lang,output\n" + wav.string() + ",ja," + (dir / "ja.json").string() + "\n" +
+                                             wav.string() + ",auto," + (dir / "auto.json").string() + "\n");
+  const testing::CommandResult result = testing::run_cli("batch " + quoted_path(dir / "lines.csv") + " --jobs 1");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  auto phones = [&](const std::string& name) {
+    std::vector<std::string> out;
+    const nlohmann::json animation = nlohmann::json::parse(testing::read_file(dir / name));
+    for (const auto& p : animation.at("phonemes")) out.push_back(p.at("phone"));
+    return out;
+  };
+  const std::vector<std::string> japanese = phones("ja.json"), english = phones("auto.json");
+  EXPECT_TRUE(
+      std::all_of(japanese.begin(), japanese.end(), [](const std::string& p) { return phone_set(Language::Japanese).find(p); }));
+  EXPECT_TRUE(
+      std::any_of(english.begin(), english.end(), [](const std::string& p) { return !phone_set(Language::Japanese).find(p); }))
+      << ::testing::PrintToString(english);
 }
 
 }  // namespace
