@@ -140,7 +140,7 @@ TEST(JapaneseRecognition, RealSpeechVowelsAgreeWithTheAlignment) {
   }
   std::printf("the alignment's vowel frames with that vowel recognised: Japanese %.3f, English %.3f (%zu frames)\n",
               double(japanese) / double(frames), double(english) / double(frames), frames);
-  EXPECT_GE(double(japanese) / double(frames), 0.45);  // measured 0.518
+  EXPECT_GE(double(japanese) / double(frames), 0.5);  // measured 0.566
   EXPECT_GT(japanese, english);
 }
 
