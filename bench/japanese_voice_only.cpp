@@ -14,13 +14,13 @@
 // - closed: the share of the transcript's m/b/p (and my/by/py) where the voice-only mouth is shut on a rig
 //   (the height its weights show, sum K_n w_n, at most kRigClosedHeight: every vowel weight near 0, as
 //   bench/synthesis_accuracy.cpp's "closure on a rig") within kClosureToleranceSeconds of the phone.
-// And the voice-only recognition's real-time factor (one core). ../shared/data/ja-eval is never read.
+// And the voice-only recognition's real-time factor (its CPU time: one core, whatever else runs). ../shared/data/ja-eval is never read.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -184,9 +184,9 @@ int run(const std::filesystem::path& dir) {
     const Timeline aligned = aligner.align(audio, front_end.read(text));
     const SynthesisResult reference = synthesize(aligned, model);
     const Estimate english = offline(recognise_phones(audio), model);
-    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t start = std::clock();
     const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
-    recognition_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    recognition_seconds += double(std::clock() - start) / CLOCKS_PER_SEC;
     audio_seconds += audio.duration();
     const Scores scores[3] = {score(aligned, reference, english), score(aligned, reference, offline(recognised, model)),
                               score(aligned, reference, live(audio, model))};

@@ -9,36 +9,36 @@ overrides; rows: utt, start_s, end_s, phone). Only n-gram probabilities are writ
 
 Recognition without a transcript (`--lang ja`) decodes the English acoustic phones that align Japanese, so the
 model is over those phones: each Japanese phone becomes its `acoustic` phones of data/phones/ja.tsv, as
-alignment maps it:
+alignment maps it, and each vowel any of the English phones that recognition reads as it
+(data/phones/ja_recognised.tsv: a is AA, AE, AH, AW, AY or EH, o OW, AO, L, OY or UH, ...), its count shared
+equally among them: in Japanese speech the recogniser finds those for the vowel, and so they follow Japanese
+phonotactics too (on ja-speech, bench/japanese_voice_only.cpp: weights r 0.340 -> 0.359, the mouth closed at
+35.8 -> 55.2 % of the m/b/p, against each vowel as its ja.tsv phone alone). Besides:
 - JSUT writes a long vowel as two identical vowels ("o o"): one vowel, as the aligner's long vowel is one phone
-  (any run of one acoustic phone is one, since the phone search stays in a phone as long as it needs).
-- JSUT does not mark devoicing: i and u between voiceless consonants, where Open JTalk devoices them, are the
-  devoiced vowels I and U (IH, UH).
+  (and any run of one acoustic phone is one, since the phone search stays in a phone as long as it needs).
 - pau, sil and cl are pauses (SIL).
-(Measured on ja-speech, bench/japanese_voice_only.cpp: without the devoiced vowels the weights' r is 0.317
-against 0.333; letting each vowel be either of two English vowels, AA/AH, IY/IH, UW/UH, EY/EH, OW/AO, is no
-better: 39.7 % of the dominant vowels against 40.5 %.)
 English phones that Japanese never uses are left out. (PocketSphinx's allphone search cannot leave them out of
 the search: it scores a phone missing from the model as its pause, SIL; and listed with a tiny probability, they
-collapsed its search to a couple of phones a recording, measured. The recognised ones are mapped to the nearest
-Japanese phone, data/phones/ja_recognised.tsv.)
+collapsed its search to a couple of phones a recording, measured.)
 
 Trigrams, absolute discounting (D = 0.5) interpolated with the lower order and written in backoff form;
 trigrams seen fewer than MIN_TRIGRAM_COUNT times are left to the bigrams. Deterministic: same input, same bytes.
 """
 import collections
+import itertools
 import math
 import os
 import sys
 
 DISCOUNT = 0.5
 MIN_TRIGRAM_COUNT = 2
-VOICELESS = {"k", "ky", "s", "sh", "t", "ty", "ch", "ts", "h", "hy", "f", "p", "py", "cl"}
+VOWELS = {"a", "i", "u", "e", "o"}
 PAUSES = {"pau", "sil", "cl"}
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.environ.get("VOCALIP_JSUT_ALIGN", os.path.join(HERE, "..", "..", "shared", "data", "jsut-label-monophone",
                                                            "jsut_basic5000_monophone_align.tsv"))
 PHONE_TABLE = os.path.join(HERE, "..", "data", "phones", "ja.tsv")
+RECOGNISED_TABLE = os.path.join(HERE, "..", "data", "phones", "ja_recognised.tsv")
 OUTPUT = os.path.join(HERE, "..", "data", "phones", "ja_phones.arpa")
 
 
@@ -66,28 +66,52 @@ def read_utterances(path):
     return utterances
 
 
-def acoustic_sequence(phones, table):
-    """The utterance's phones as English acoustic phones, runs of one phone merged."""
-    out = []
+def vowel_alternatives():
+    """Japanese vowel -> the English phones that stand for it in recognition (data/phones/ja_recognised.tsv)."""
+    alternatives = collections.defaultdict(list)
+    with open(RECOGNISED_TABLE, encoding="utf-8") as source:
+        for line in source:
+            if line.startswith("#") or not line.strip():
+                continue
+            acoustic, phone = line.rstrip("\n").split("\t")
+            if phone in VOWELS:
+                alternatives[phone].append(acoustic)
+    return alternatives
+
+
+def acoustic_positions(phones, table, alternatives):
+    """The utterance as English acoustic phones: a list of positions, each its alternatives (a vowel's, or one
+    phone). Runs of one vowel (long vowels) and runs of one acoustic phone are one position."""
+    positions = [["<s>"]]
     for i, phone in enumerate(phones):
         if phone in PAUSES:
             phone = "sil"
-        elif phone in ("i", "u") and 0 < i < len(phones) - 1 and phones[i - 1] in VOICELESS and phones[i + 1] in VOICELESS:
-            phone = phone.upper()
+        if phone in VOWELS:
+            if i > 0 and phones[i - 1] == phone:
+                continue
+            positions.append(alternatives[phone])
+            continue
         for a in table[phone]:
-            if not out or out[-1] != a:
-                out.append(a)
-    return ["<s>"] + out + ["</s>"]
+            if positions[-1] != [a]:
+                positions.append([a])
+    return positions + [["</s>"]]
 
 
 def derive(path):
     table = acoustic_table()
+    alternatives = vowel_alternatives()
     unigrams, bigrams, trigrams = collections.Counter(), collections.Counter(), collections.Counter()
     for phones in read_utterances(path).values():
-        seq = acoustic_sequence(phones, table)
-        unigrams.update(seq[1:])  # <s> is never predicted
-        bigrams.update(zip(seq, seq[1:]))
-        trigrams.update(zip(seq, seq[1:], seq[2:]))
+        seq = acoustic_positions(phones, table, alternatives)
+        # Each position's count is shared equally among its alternatives.
+        for i, position in enumerate(seq):
+            for order, counts in ((1, unigrams), (2, bigrams), (3, trigrams)):
+                if i + 1 < order or (order == 1 and i == 0):  # <s> is never predicted
+                    continue
+                span = seq[i + 1 - order : i + 1]
+                weight = 1.0 / math.prod(len(p) for p in span)
+                for gram in itertools.product(*span):
+                    counts[gram if order > 1 else gram[0]] += weight
     total = sum(unigrams.values())
     p1 = {w: c / total for w, c in unigrams.items()}
     p1["<s>"] = 0.0
