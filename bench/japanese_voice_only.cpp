@@ -14,7 +14,8 @@
 // - closed: the share of the transcript's m/b/p (and my/by/py) where the voice-only mouth is shut on a rig
 //   (the height its weights show, sum K_n w_n, at most kRigClosedHeight: every vowel weight near 0, as
 //   bench/synthesis_accuracy.cpp's "closure on a rig") within kClosureToleranceSeconds of the phone.
-// And the voice-only recognition's real-time factor (its CPU time: one core, whatever else runs). ../shared/data/ja-eval is never read.
+// And the voice-only recognition's real-time factor (its CPU time: one core, whatever else runs).
+// ../shared/data/ja-eval is never read.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
