@@ -64,6 +64,19 @@ TEST(JapaneseRecognition, DerivedPhoneModelIsByteIdenticalToTheCommittedOne) {
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
 }
 
+// Whatever English acoustic phone PocketSphinx finds, it has a Japanese phone (data/phones/ja_recognised.tsv);
+// pauses (SIL, noise) are the pause already.
+TEST(JapaneseRecognition, EveryEnglishPhoneHasAJapaneseOne) {
+  for (const PhoneInfo& english : phone_set(Language::English).phones()) {
+    if (english.name == kPause) continue;
+    const std::string japanese = recognised_phone(Language::Japanese, english.acoustic.front());
+    EXPECT_NE(phone_set(Language::Japanese).find(japanese), nullptr) << english.name << " -> " << japanese;
+    EXPECT_EQ(recognised_phone(Language::English, english.acoustic.front()), english.acoustic.front());
+  }
+  EXPECT_EQ(recognised_phone(Language::Japanese, "AA"), "a");
+  EXPECT_EQ(recognised_phone(Language::Japanese, kPause), kPause);
+}
+
 TEST(JapaneseRecognition, SilenceIsOnePauseAndTheMouthStaysAtRest) {
   Audio silence;
   silence.samples.assign(3 * kAlignSampleRate, 0.0f);

@@ -10,9 +10,9 @@
 
 namespace vocalip {
 
-// Segments contiguous from 0 to the audio's end (pauses "sil"), words empty, Timeline::recognised and language set. Audio at
-// another rate than 16 kHz is resampled. progress as Aligner::align's. Throws Error if the audio is empty or
-// the recogniser's model files are missing.
+// Segments contiguous from 0 to the audio's end (pauses "sil"), words empty, Timeline::recognised and language
+// set. Audio at another rate than 16 kHz is resampled. progress as Aligner::align's. Throws Error if the audio is
+// empty or the recogniser's model files are missing.
 Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}, const Progress& progress = {},
                           Language language = Language::English);
 

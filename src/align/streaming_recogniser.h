@@ -1,9 +1,10 @@
 #pragma once
 // Phones of a live stream without a transcript: PocketSphinx's phone recognition (its allphone search over
-// context-independent phones with a phone language model, phone_language_model.h), fed frame by frame as the audio arrives. The
-// best partial hypothesis's phone segmentation is the timeline so far; commit() fixes it up to a time (fixed-lag decision, as
-// StreamingAligner's). English phones (ARPAbet; noise and silence become pauses), or Japanese ones found through the English
-// acoustic phones: the lips need the vowels and the consonant groups, not the words.
+// context-independent phones with a phone language model, phone_language_model.h), fed frame by frame as the
+// audio arrives. The best partial hypothesis's phone segmentation is the timeline so far; commit() fixes it up to
+// a time (fixed-lag decision, as StreamingAligner's). English phones (ARPAbet; noise and silence become pauses),
+// or Japanese ones found through the English acoustic phones: the lips need the vowels and the consonant groups,
+// not the words.
 //
 // Cost: the search is PocketSphinx's per 10 ms frame; reading the partial hypothesis traces back over the
 // current recognition utterance, which is restarted at a pause once it is longer than 10 s (at the latest at

@@ -107,7 +107,7 @@ std::string recognised_phone(Language language, const std::string& acoustic) {
     for (const auto& row : parse_tsv(embedded_or_throw("phones/ja_recognised.tsv"))) {
       if (row.fields.size() != 2 || !set.find(row.fields[1]))
         throw Error("phones/ja_recognised.tsv line " + std::to_string(row.line) + ": expected acoustic<TAB>Japanese phone");
-      table.emplace(row.fields[0] == "SIL" ? kPause : row.fields[0], row.fields[1]);
+      table.emplace(row.fields[0], row.fields[1]);
     }
     return table;
   }();
