@@ -70,12 +70,12 @@ struct StreamingLipSync::Impl {
   bool recognised = false;  // phones from the recogniser: synthesised as expected lips (synth/expected_lip_motion.h)
 
   Impl(const UnitModel& m, const Transcript* transcript, const StreamOptions& o)
-      : model(m), language(transcript ? transcript->language : Language::English), options(o) {
+      : model(m), language(transcript ? transcript->language : o.recognised_language), options(o) {
     check(options);
     if (transcript) {
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
     } else {
-      phone_source = std::make_unique<StreamingRecogniser>(options.aligner);
+      phone_source = std::make_unique<StreamingRecogniser>(options.aligner, options.recognised_language);
       recognised = true;
     }
     for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
