@@ -168,11 +168,13 @@ TEST_P(SenoneScorerTest, SelectedSenonesScoreAsPocketSphinx) {
   EXPECT_EQ(differing, 0u) << "of " << compared << ", by up to " << largest;
 }
 
-// A truncated or foreign model file is a clear error naming it, not a crash or a read past its end.
+// A truncated or foreign model file is a clear error naming it, not a crash or a read past its end (the files are
+// mapped and read in place: half of mdef ends inside its phone records).
 TEST(SenoneScorer, DamagedModelFilesAreClearErrors) {
   if (!std::filesystem::exists(kModel / "sendump")) GTEST_SKIP() << "pocketsphinx-en-us not installed";
-  for (const char* damaged : {"means", "variances", "sendump"}) {
-    for (const size_t keep : {size_t(0), size_t(40), size_t(100000)}) {
+  for (const char* damaged : {"mdef", "transition_matrices", "means", "variances", "sendump"}) {
+    const size_t half = std::filesystem::file_size(kModel / damaged) / 2;
+    for (const size_t keep : {size_t(0), size_t(40), std::min(size_t(100000), half), half}) {
       vocalip::testing::TempDir dir;
       for (const auto& entry : std::filesystem::directory_iterator(kModel))
         std::filesystem::copy_file(entry.path(), dir / entry.path().filename().string());

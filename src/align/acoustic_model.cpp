@@ -153,7 +153,9 @@ AcousticModel::~AcousticModel() = default;
 
 // The binary model definition ("BMDF", written by sphinxtrain; its layout is described in its own header):
 // counts, phone names, a context tree (word position -> base -> left -> right -> phone id), per phone its
-// senone sequence and transition matrix, and the senone sequences (preceded by their total length).
+// senone sequence and transition matrix, and the senone sequences (preceded by their total length). The tree,
+// the phones and the sequences (140k entries each) are read in place from the mapped file, not copied: a run
+// looks up only the few triphones of its words. Every phone is checked here, so the look-ups need not be.
 void AcousticModel::read_model_definition(const std::filesystem::path& dir) {
   ModelFileReader in(read_model_file(dir, "mdef"), (dir / "mdef").string());
   if (in.take<std::int32_t>() != 0x46444d42 /* "BMDF" */ || in.take<std::int32_t>() != 1) in.fail();
@@ -164,49 +166,66 @@ void AcousticModel::read_model_definition(const std::filesystem::path& dir) {
   senone_count_ = in.take<std::int32_t>();
   const int matrices = in.take<std::int32_t>(), sequences = in.take<std::int32_t>();
   in.take<std::int32_t>();  // context width
-  const int tree_nodes = in.take<std::int32_t>();
+  tree_nodes_ = in.take<std::int32_t>();
   silence_id_ = in.take<std::int32_t>();
-  if (emitting_states_ != 3 || ciphones <= 0 || phones < ciphones || tree_nodes < kWordPositions || matrices <= 0)
+  if (emitting_states_ != 3 || ciphones <= 0 || phones < ciphones || tree_nodes_ < kWordPositions || matrices <= 0 ||
+      sequences <= 0 || senone_count_ <= 0 || silence_id_ < 0 || silence_id_ >= ciphones)
     in.fail();
   for (int i = 0; i < ciphones; ++i) phone_ids_.emplace(in.take_string(), i);
   in.align4();
-  context_tree_.resize(size_t(tree_nodes));
-  for (auto& node : context_tree_)
-    node = {in.take<std::int16_t>(), in.take<std::int16_t>(), in.take<std::int32_t>()};
-  phone_senone_sequence_.resize(size_t(phones));
-  phone_transition_matrix_.resize(size_t(phones));
-  filler_.resize(size_t(ciphones));
-  std::vector<int> phone_base(static_cast<size_t>(phones));
-  for (int p = 0; p < phones; ++p) {
-    phone_senone_sequence_[p] = in.take<std::int32_t>();
-    phone_transition_matrix_[p] = in.take<std::int32_t>();
-    // Context-independent phones: filler flag and 3 reserved bytes; triphones: word position and the base,
-    // left and right phones.
-    const auto filler_or_position = in.take<std::uint8_t>(), base = in.take<std::uint8_t>();
-    in.skip(2);
-    if (p < ciphones) filler_[p] = filler_or_position != 0;
-    phone_base[size_t(p)] = p < ciphones ? p : base;
-    if (phone_senone_sequence_[p] < 0 || phone_senone_sequence_[p] >= sequences ||
-        phone_transition_matrix_[p] < 0 || phone_transition_matrix_[p] >= matrices || phone_base[size_t(p)] >= ciphones)
-      in.fail();
-  }
+  context_tree_ = in.take_bytes(size_t(tree_nodes_) * kTreeNodeBytes);
+  phone_records_ = in.take_bytes(size_t(phones) * kPhoneRecordBytes);
   if (in.take<std::int32_t>() != sequences * 3) in.fail();
-  senone_sequences_.resize(size_t(sequences) * 3);
-  for (auto& senone : senone_sequences_) {
-    senone = in.take<std::uint16_t>();
-    if (senone >= senone_count_) in.fail();
-  }
+  senone_sequences_ = in.take_bytes(size_t(sequences) * 3 * sizeof(std::uint16_t));
+  filler_.resize(size_t(ciphones));
   // Each senone's Gaussian codebook is that of its base phone (PTM), the first phone using it, as
   // bin_mdef_read's sen2cimap.
   senone_codebook_.assign(size_t(senone_count_), -1);
-  for (int p = 0; p < phones; ++p)
-    for (size_t s = 0; s < 3; ++s) {
-      int& codebook = senone_codebook_[senone_sequences_[size_t(phone_senone_sequence_[p]) * 3 + s]];
-      if (codebook < 0) codebook = phone_base[size_t(p)];
+  for (int p = 0; p < phones; ++p) {
+    const PhoneRecord phone = phone_record(p);
+    // Context-independent phones: filler flag and 3 reserved bytes; triphones: word position and the base,
+    // left and right phones.
+    if (p < ciphones) filler_[size_t(p)] = phone.filler_or_position != 0;
+    const int base = p < ciphones ? p : phone.base;
+    if (phone.senone_sequence < 0 || phone.senone_sequence >= sequences || phone.transition_matrix < 0 ||
+        phone.transition_matrix >= matrices || base >= ciphones)
+      in.fail();
+    for (int s = 0; s < 3; ++s) {
+      const int senone = sequence_senone(phone.senone_sequence, s);
+      if (senone >= senone_count_) in.fail();
+      int& codebook = senone_codebook_[size_t(senone)];
+      if (codebook < 0) codebook = base;
     }
+  }
   for (int& codebook : senone_codebook_)
     if (codebook < 0) codebook = 0;  // a senone no phone uses: never asked for
+  mdef_ = std::move(in).release();
   transition_costs_.resize(size_t(matrices));
+}
+
+AcousticModel::PhoneRecord AcousticModel::phone_record(int phone) const {
+  const char* record = phone_records_ + size_t(phone) * kPhoneRecordBytes;
+  PhoneRecord r;
+  std::memcpy(&r.senone_sequence, record, 4);
+  std::memcpy(&r.transition_matrix, record + 4, 4);
+  r.filler_or_position = std::uint8_t(record[8]);
+  r.base = std::uint8_t(record[9]);
+  return r;
+}
+
+int AcousticModel::sequence_senone(int sequence, int state) const {
+  std::uint16_t senone;
+  std::memcpy(&senone, senone_sequences_ + (size_t(sequence) * 3 + size_t(state)) * sizeof senone, sizeof senone);
+  return senone;
+}
+
+AcousticModel::TreeNode AcousticModel::tree_node(size_t i) const {
+  const char* bytes = context_tree_ + i * kTreeNodeBytes;
+  TreeNode node;
+  std::memcpy(&node.context, bytes, 2);
+  std::memcpy(&node.children, bytes + 2, 2);
+  std::memcpy(&node.first_child_or_phone, bytes + 4, 4);
+  return node;
 }
 
 // Transition matrices (sphinxtrain "s3" binary): text header up to "endhdr\n", a byte-order word, the
@@ -243,22 +262,23 @@ int AcousticModel::find_phone(int base, int left, int right, WordPosition positi
   size_t first = 0, count = kWordPositions;
   for (int level = 0; level < 4; ++level) {
     size_t i = first;
-    while (i < first + count && context_tree_[i].context != path[level]) ++i;
+    while (i < first + count && tree_node(i).context != path[level]) ++i;
     if (i == first + count) return -1;
-    const TreeNode& node = context_tree_[i];
+    const TreeNode node = tree_node(i);
     if (node.children == 0) return node.first_child_or_phone;
     first = size_t(node.first_child_or_phone);
     count = size_t(node.children);
-    if (first + count > context_tree_.size()) return -1;
+    if (node.first_child_or_phone < 0 || node.children < 0 || first + count > size_t(tree_nodes_)) return -1;
   }
   return -1;
 }
 
 PhoneHmm AcousticModel::hmm_of(int phone) const {
   PhoneHmm hmm;
-  const auto& costs = transition_costs_[size_t(phone_transition_matrix_[phone])];
+  const PhoneRecord record = phone_record(phone);
+  const auto& costs = transition_costs_[size_t(record.transition_matrix)];
   for (size_t s = 0; s < 3; ++s) {
-    hmm.senones[s] = senone_sequences_[size_t(phone_senone_sequence_[phone]) * 3 + s];
+    hmm.senones[s] = sequence_senone(record.senone_sequence, int(s));
     hmm.stay_cost[s] = costs[s][s];
     hmm.advance_cost[s] = costs[s][s + 1];
   }

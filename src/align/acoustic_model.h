@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/mapped_file.h"
+
 namespace vocalip::align {
 
 class SenoneScorer;
@@ -106,15 +108,27 @@ class AcousticModel {
   double window_centre_offset_ = 0;
   std::map<std::string, int, std::less<>> phone_ids_;
   std::vector<bool> filler_;
+  // The model definition's context tree, phones and senone sequences, in place in the mapped mdef_.
   struct TreeNode {
     std::int16_t context;
     std::int16_t children;
     std::int32_t first_child_or_phone;
   };
-  std::vector<TreeNode> context_tree_;
-  std::vector<int> phone_senone_sequence_;  // per phone id
-  std::vector<int> phone_transition_matrix_;
-  std::vector<std::uint16_t> senone_sequences_;  // emitting_states_ senones per sequence
+  struct PhoneRecord {
+    std::int32_t senone_sequence;
+    std::int32_t transition_matrix;
+    std::uint8_t filler_or_position;
+    std::uint8_t base;
+  };
+  static constexpr size_t kTreeNodeBytes = 8, kPhoneRecordBytes = 12;
+  TreeNode tree_node(size_t i) const;
+  PhoneRecord phone_record(int phone) const;
+  int sequence_senone(int sequence, int state) const;
+  MappedFile mdef_;
+  const char* context_tree_ = nullptr;
+  int tree_nodes_ = 0;
+  const char* phone_records_ = nullptr;
+  const char* senone_sequences_ = nullptr;       // emitting_states_ senones (uint16) per sequence
   std::vector<int> senone_codebook_;             // per senone: its Gaussian codebook (base phone)
   std::vector<std::array<std::array<float, 4>, 3>> transition_costs_;  // [matrix][from state][to state]
 };

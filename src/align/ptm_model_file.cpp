@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <utility>
 
 #include "core/error.h"
@@ -68,37 +67,34 @@ void read_mixture_weights(const std::filesystem::path& dir, PtmModel& model) {
   if (rows != model.densities || columns <= 0) in.fail();
   model.senones = columns;
   const size_t count = model.stream_dims.size() * size_t(rows) * size_t(columns);
-  model.mixture_offset = in.position();
-  in.skip(count);
+  // The bytes are mapped: they stay where they are as the file moves into the model.
+  model.mixture_costs = reinterpret_cast<const std::uint8_t*>(in.take_bytes(count));
   model.mixture_file = std::move(in).release();
 }
 
 }  // namespace
 
-std::string read_model_file(const std::filesystem::path& dir, const char* name) {
+MappedFile read_model_file(const std::filesystem::path& dir, const char* name) {
   const auto path = dir / name;
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error("acoustic model file " + path.string() +
-                " is missing; install pocketsphinx-en-us or set VOCALIP_POCKETSPHINX_MODEL to the model directory");
-  in.seekg(0, std::ios::end);
-  std::string bytes(size_t(std::max<std::streamoff>(in.tellg(), 0)), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), std::streamsize(bytes.size()))) throw Error("cannot read acoustic model file " + path.string());
-  return bytes;
+  auto file = MappedFile::open(path);
+  if (file) return std::move(*file);
+  std::error_code error;
+  if (std::filesystem::exists(path, error)) throw Error("cannot read acoustic model file " + path.string());
+  throw Error("acoustic model file " + path.string() +
+              " is missing; install pocketsphinx-en-us or set VOCALIP_POCKETSPHINX_MODEL to the model directory");
 }
 
 std::string ModelFileReader::take_string() {
   const auto end = bytes_.find('\0', pos_);
-  if (end == std::string::npos) fail();
-  std::string text = bytes_.substr(pos_, end - pos_);
+  if (end == std::string_view::npos) fail();
+  std::string text(bytes_.substr(pos_, end - pos_));
   pos_ = end + 1;
   return text;
 }
 
 void ModelFileReader::skip_s3_header() {
   const auto end = bytes_.find("endhdr\n", pos_);
-  if (end == std::string::npos) fail();
+  if (end == std::string_view::npos) fail();
   pos_ = end + 7;
   if (take<std::uint32_t>() != 0x11223344) fail();
 }

@@ -10,15 +10,18 @@
 #include <string_view>
 #include <vector>
 
+#include "core/mapped_file.h"
+
 namespace vocalip::align {
 
-// Bytes of an acoustic model file; throws Error (naming the variable that points at the model) if missing.
-std::string read_model_file(const std::filesystem::path& dir, const char* name);
+// An acoustic model file, mapped (read in place); throws Error (naming the variable that points at the model) if
+// it is missing.
+MappedFile read_model_file(const std::filesystem::path& dir, const char* name);
 
 // Little-endian reader over a model file with bounds checks (the Debian model is little-endian, as x86).
 class ModelFileReader {
  public:
-  ModelFileReader(std::string bytes, std::string name) : bytes_(std::move(bytes)), name_(std::move(name)) {}
+  ModelFileReader(MappedFile file, std::string name) : file_(std::move(file)), bytes_(file_.bytes()), name_(std::move(name)) {}
   template <typename T>
   T take() {
     need(sizeof(T));
@@ -34,8 +37,7 @@ class ModelFileReader {
     return bytes_.data() + pos_ - n;
   }
   void skip(size_t n) { take_bytes(n); }
-  size_t position() const { return pos_; }
-  std::string release() && { return std::move(bytes_); }
+  MappedFile release() && { return std::move(file_); }
   void align4() { pos_ = (pos_ + 3) / 4 * 4; }
   // Skips a sphinxtrain "s3" text header (up to "endhdr\n") and checks the byte-order word after it.
   void skip_s3_header();
@@ -45,7 +47,8 @@ class ModelFileReader {
   void need(size_t n) const {
     if (pos_ + n > bytes_.size()) fail();
   }
-  std::string bytes_;
+  MappedFile file_;
+  std::string_view bytes_;
   std::string name_;
   size_t pos_ = 0;
 };
@@ -65,16 +68,15 @@ struct PtmModel {
   // Per codebook, per stream, per density: log of the Gaussian's normalising factor, in log units.
   std::vector<float> log_norms;
   // Negated quantised log mixture weights (sendump), [stream][density][senone], in score units: the bytes
-  // of the file from mixture_offset (kept as read, not copied).
-  std::string mixture_file;
-  size_t mixture_offset = 0;
+  // of the mapped file from mixture_costs on (not copied).
+  MappedFile mixture_file;
+  const std::uint8_t* mixture_costs = nullptr;
 
   size_t block(int codebook, int stream) const {
     return (size_t(codebook) * size_t(total_dims) + size_t(stream_offset[size_t(stream)])) * size_t(densities);
   }
   std::uint8_t mixture_cost(int stream, int density, int senone) const {
-    return std::uint8_t(
-        mixture_file[mixture_offset + (size_t(stream) * size_t(densities) + size_t(density)) * size_t(senones) + size_t(senone)]);
+    return mixture_costs[(size_t(stream) * size_t(densities) + size_t(density)) * size_t(senones) + size_t(senone)];
   }
 };
 

@@ -1,10 +1,5 @@
 #include "text/english.h"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -14,6 +9,7 @@
 #include "core/error.h"
 #include "core/espeak.h"
 #include "core/input_limits.h"
+#include "core/mapped_file.h"
 #include "phones/phone_set.h"
 #include "text/english_normaliser.h"
 #include "text/espeak_to_arpabet.h"
@@ -128,23 +124,14 @@ class PronunciationIndex {
 class MappedDictionary {
  public:
   explicit MappedDictionary(const std::filesystem::path& path) {
-    const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    struct stat info {};
-    if (fd < 0 || fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-      if (fd >= 0) close(fd);
-      throw unreadable(path);
-    }
-    void* data = info.st_size > 0 ? mmap(nullptr, size_t(info.st_size), PROT_READ, MAP_PRIVATE, fd, 0) : MAP_FAILED;
-    close(fd);
-    if (info.st_size == 0) throw without_entries(path);
-    if (data == MAP_FAILED) throw unreadable(path);
+    auto file = MappedFile::open(path);
+    if (!file) throw unreadable(path);
+    if (file->bytes().empty()) throw without_entries(path);
     // Bisection touches a page here and there: reading ahead around each would map most of the file.
-    madvise(data, size_t(info.st_size), MADV_RANDOM);
-    text_ = std::string_view(static_cast<const char*>(data), size_t(info.st_size));
+    file->expect_random_reads();
+    file_ = std::move(file);
+    text_ = file_->bytes();
   }
-  ~MappedDictionary() { munmap(const_cast<char*>(text_.data()), text_.size()); }
-  MappedDictionary(const MappedDictionary&) = delete;
-  MappedDictionary& operator=(const MappedDictionary&) = delete;
 
   // The word's line (its first pronunciation), or empty if the dictionary lacks it.
   std::string_view line_of(std::string_view word) const {
@@ -197,6 +184,7 @@ class MappedDictionary {
     return end - line == word.size() ? 0 : -1;
   }
 
+  std::optional<MappedFile> file_;
   std::string_view text_;
 };
 
