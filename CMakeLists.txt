@@ -96,18 +96,30 @@ foreach(stage capture render)
   target_link_libraries(vocalip_${stage} PUBLIC vocalip_lib ${VOCALIP_${STAGE}_LIBRARIES})
 endforeach()
 
-# The CLI. capture, render and view run in plugins, vocalip_<command>.so, that the binary opens with dlopen only
-# for their command (src/cli/plugin_commands.h): the other commands never load ffmpeg's libraries, dlib, cairo
-# or cpp-httplib. A plugin holds only its command and stage; everything else it calls is in the binary, which
-# therefore has all of vocalip_lib and exports its symbols.
+# The CLI. The vocalip binary is a launcher (src/cli/launcher/) that links libc alone: it opens vocalip_cli.so,
+# every command and all of vocalip_lib, with dlopen (so `vocalip --version` loads none of its libraries). capture,
+# render and view run in plugins, vocalip_<command>.so, that vocalip_cli.so opens with dlopen only for their
+# command (src/cli/plugin_commands.h): the other commands never load ffmpeg's libraries, dlib, cairo or
+# cpp-httplib. A plugin holds only its command and stage; everything else it calls is in vocalip_cli.so, which
+# therefore has all of vocalip_lib and exports its symbols (binding its own calls to them at link time,
+# -Bsymbolic-functions, so that loading it looks up only the symbols of other libraries).
 file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 set(VOCALIP_PLUGIN_INSTALL_DIR lib/vocalip)
-add_executable(vocalip ${VOCALIP_CLI_SOURCES})
-set_target_properties(vocalip PROPERTIES ENABLE_EXPORTS ON)
-target_link_libraries(vocalip PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vocalip_lib>" CLI11::CLI11)
+add_library(vocalip_cli MODULE ${VOCALIP_CLI_SOURCES})
+set_target_properties(vocalip_cli PROPERTIES PREFIX "")
+target_link_libraries(vocalip_cli PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vocalip_lib>" CLI11::CLI11)
+target_link_options(vocalip_cli PRIVATE -Wl,--as-needed -Wl,-Bsymbolic-functions)
+target_compile_options(vocalip_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(vocalip_cli PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}"
+                                               VOCALIP_VERSION="${PROJECT_VERSION}")
+add_executable(vocalip ${CMAKE_SOURCE_DIR}/src/cli/launcher/main.cpp)
+target_include_directories(vocalip PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(vocalip PRIVATE ${CMAKE_DL_LIBS})
 target_link_options(vocalip PRIVATE -Wl,--as-needed)
-target_compile_options(vocalip PRIVATE -Wall -Wextra)
-target_compile_definitions(vocalip PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}")
+target_compile_options(vocalip PRIVATE -Wall -Wextra -fno-exceptions)
+target_compile_definitions(vocalip PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}"
+                                           VOCALIP_VERSION="${PROJECT_VERSION}")
+add_dependencies(vocalip vocalip_cli)
 set(VOCALIP_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/web)
 foreach(command capture render view)
   add_library(vocalip_${command}_plugin MODULE ${CMAKE_SOURCE_DIR}/src/cli/plugins/${command}.cpp)
@@ -115,7 +127,7 @@ foreach(command capture render view)
   target_compile_options(vocalip_${command}_plugin PRIVATE -Wall -Wextra)
   target_link_options(vocalip_${command}_plugin PRIVATE -Wl,--as-needed)
   target_link_libraries(vocalip_${command}_plugin PRIVATE vocalip_headers CLI11::CLI11)
-  add_dependencies(vocalip vocalip_${command}_plugin)
+  add_dependencies(vocalip_cli vocalip_${command}_plugin)
 endforeach()
 target_sources(vocalip_capture_plugin PRIVATE $<TARGET_OBJECTS:vocalip_capture_objects>)
 target_link_libraries(vocalip_capture_plugin PRIVATE ${VOCALIP_CAPTURE_LIBRARIES})
@@ -124,7 +136,7 @@ target_link_libraries(vocalip_render_plugin PRIVATE ${VOCALIP_RENDER_LIBRARIES})
 target_link_libraries(vocalip_view_plugin PRIVATE PkgConfig::HTTPLIB)
 target_compile_definitions(vocalip_view_plugin PRIVATE VOCALIP_VIEWER_BUILD_DIR="${VOCALIP_VIEWER_BUILD_DIR}")
 install(TARGETS vocalip vocalip_lib vocalip_capture vocalip_render)
-install(TARGETS vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
+install(TARGETS vocalip_cli vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
         LIBRARY DESTINATION ${VOCALIP_PLUGIN_INSTALL_DIR})
 
 # The web viewer of `vocalip view` (web/: three.js, three-vrm): Vite builds it into build/web, installed as

@@ -1,5 +1,6 @@
 // What a run of the CLI loads: ffmpeg's libraries and dlib (capture), cairo (render) and cpp-httplib (view) only
 // in the plugin of their command (src/cli/plugin_commands.h), so that every other command starts fast and small;
+// espeak-ng only when a run needs it; nothing but libc for `--version` (the launcher, src/cli/launcher/main.cpp);
 // and a missing plugin is one clear line. The dynamic loader's own log (LD_DEBUG=libs) says what was loaded.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -17,6 +18,7 @@ namespace {
 
 const std::filesystem::path kExampleAudio = std::filesystem::path(VOCALIP_BUILD_DIR) / "examples/hello.wav";
 const std::filesystem::path kExampleText = std::filesystem::path(VOCALIP_SOURCE_DIR) / "examples/hello.txt";
+const std::filesystem::path kCliModule = std::filesystem::path(VOCALIP_CLI_PATH).parent_path() / "vocalip_cli.so";
 const std::vector<std::string> kPluginLibraries = {"libavcodec", "libavformat", "libdlib", "libcairo", "libcpp-httplib"};
 
 std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
@@ -38,7 +40,6 @@ TEST(LoadedLibraries, CommandsOtherThanCaptureRenderAndViewLoadNoneOfTheirLibrar
   write_file(dir / "lines.csv",
              "audio,text,output\n" + kExampleAudio.string() + ",Hello my name is," + (dir / "line.json").string() + "\n");
   const std::vector<std::string> commands = {
-      "--version",
       "animate " + quoted(kExampleAudio) + " --text-file " + quoted(kExampleText) + " -q -o " + quoted(dir / "a.json"),
       "align " + quoted(kExampleAudio) + " --text-file " + quoted(kExampleText) + " -q -o " + quoted(dir / "a.lab"),
       "batch " + quoted(dir / "lines.csv"),
@@ -51,6 +52,13 @@ TEST(LoadedLibraries, CommandsOtherThanCaptureRenderAndViewLoadNoneOfTheirLibrar
     for (const std::string& library : kPluginLibraries)
       EXPECT_EQ(log.find(library), std::string::npos) << "vocalip " << command << " loaded " << library;
   }
+}
+
+TEST(LoadedLibraries, VersionLoadsOnlyLibc) {
+  const std::string log = loader_log("--version");
+  ASSERT_NE(log.find("libc.so"), std::string::npos) << "no loader log for vocalip --version";
+  for (const std::string library : {"vocalip_cli.so", "libstdc++", "libpocketsphinx", "libsndfile", "libmecab"})
+    EXPECT_EQ(log.find(library), std::string::npos) << "vocalip --version loaded " << library;
 }
 
 TEST(LoadedLibraries, EspeakIsLoadedOnlyForAWordTheDictionaryLacks) {
@@ -69,10 +77,11 @@ TEST(LoadedLibraries, CaptureLoadsItsLibrariesFromItsPlugin) {
 }
 
 TEST(LoadedLibraries, AMissingPluginIsOneClearLine) {
-  // A copy of the binary without its plugins beside it (nor in ../lib/vocalip).
+  // A copy of the binary and its commands (vocalip_cli.so) without the plugins beside them (nor in ../lib/vocalip).
   TempDir dir;
   std::filesystem::create_directories(dir / "bin");
   std::filesystem::copy_file(VOCALIP_CLI_PATH, dir / "bin/vocalip");
+  std::filesystem::copy_file(kCliModule, dir / "bin/vocalip_cli.so");
   for (const std::string command : {"capture", "render", "view"}) {
     const std::string line = command == "capture"  ? " x.mp4 --text hi -o t.json"
                              : command == "render" ? " --text hi -o x.mp4"
@@ -85,6 +94,22 @@ TEST(LoadedLibraries, AMissingPluginIsOneClearLine) {
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_NE(err.find("vocalip_" + command + ".so"), std::string::npos) << err;
   }
+}
+
+TEST(LoadedLibraries, AMissingCliModuleIsOneClearLine) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "bin");
+  std::filesystem::copy_file(VOCALIP_CLI_PATH, dir / "bin/vocalip");
+  const std::string shell =
+      quoted(dir / "bin/vocalip") + " animate x.wav --text hi -o a.json >/dev/null 2>" + quoted(dir / "err");
+  const int status = std::system(shell.c_str());
+  const std::string err = read_file(dir / "err");
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);
+  EXPECT_EQ(err.rfind("vocalip: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("vocalip_cli.so"), std::string::npos) << err;
+  // --version needs nothing beside the binary.
+  EXPECT_EQ(std::system((quoted(dir / "bin/vocalip") + " --version >/dev/null 2>&1").c_str()), 0);
 }
 
 }  // namespace

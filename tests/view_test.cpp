@@ -193,13 +193,14 @@ TEST(View, RefusesBadInputsBeforeServing) {
 }
 
 TEST(View, FindsTheViewerOfAnInstalledLayout) {
-  // bin/vocalip with lib/vocalip/vocalip_view.so and share/vocalip/web beside it, as cmake --install lays them
-  // out; the marker shows which copy of the viewer is served.
+  // bin/vocalip with lib/vocalip/vocalip_cli.so, lib/vocalip/vocalip_view.so and share/vocalip/web beside it, as
+  // cmake --install lays them out; the marker shows which copy of the viewer is served.
   TempDir dir;
   const fs::path animation = animation_file(dir);
   fs::create_directories(dir / "prefix/bin");
   fs::copy_file(VOCALIP_CLI_PATH, dir / "prefix/bin/vocalip");
   fs::create_directories(dir / "prefix/lib/vocalip");
+  fs::copy_file(fs::path(VOCALIP_BUILD_DIR) / "vocalip_cli.so", dir / "prefix/lib/vocalip/vocalip_cli.so");
   fs::copy_file(fs::path(VOCALIP_BUILD_DIR) / "vocalip_view.so", dir / "prefix/lib/vocalip/vocalip_view.so");
   const fs::path installed = dir / "prefix/share/vocalip/web";
   fs::create_directories(installed);

@@ -1,15 +1,17 @@
-// vocalip command line: a thin front end over the library, one file per command. Every error becomes one
-// line on stderr and a non-zero exit code; outputs are written atomically or not at all.
+// vocalip command line: a thin front end over the library, one file per command, run by the vocalip binary
+// (cli/launcher/main.cpp, see cli/cli_entry.h). Every error becomes one line on stderr and a non-zero exit code;
+// outputs are written atomically or not at all.
 #include <CLI/CLI.hpp>
 
 #include <iostream>
 
+#include "cli/cli_entry.h"
 #include "cli/commands.h"
 #include "core/error.h"
 
-int main(int argc, char** argv) {
+extern "C" __attribute__((visibility("default"))) int vocalip_cli_main(int argc, char** argv) {
   CLI::App app{"vocalip: lip-sync animation from voice and text"};
-  app.set_version_flag("--version", "vocalip 0.1.0");
+  app.set_version_flag("--version", VOCALIP_VERSION_LINE);
   app.require_subcommand(1);
   using namespace vocalip::cli;
   std::vector<Run> commands = {add_align_command(app), add_animate_command(app), add_capture_command(app),

@@ -1,9 +1,9 @@
 #pragma once
 // The commands whose libraries most runs never need: capture (ffmpeg's libraries, dlib), render (cairo) and view
-// (cpp-httplib with OpenSSL). The vocalip binary registers their options; each runs in a plugin,
-// vocalip_<name>.so, opened only when its command is given, so that the other commands start without loading
-// those libraries. A plugin resolves the library and CLI functions it calls against the vocalip binary that
-// opened it (built with the same compiler and headers), and exports one function, kPluginEntry.
+// (cpp-httplib with OpenSSL). vocalip_cli.so registers their options; each runs in a plugin, vocalip_<name>.so,
+// opened only when its command is given, so that the other commands start without loading those libraries. A
+// plugin resolves the library and CLI functions it calls against vocalip_cli.so, which opened it (built with the
+// same compiler and headers; the launcher opens it with RTLD_GLOBAL), and exports one function, kPluginEntry.
 #include <string>
 
 #include "cli/commands.h"
