@@ -60,25 +60,29 @@ target_include_directories(vocalip_lib PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHI
 target_compile_options(vocalip_lib PRIVATE -Wall -Wextra)
 # The senone scorer rounds every step of a Gaussian density as PocketSphinx does: no fused multiply-add.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/align/senone_scorer.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# espeak-ng is opened with dlopen on first use (src/core/espeak.cpp): its audio output pulls in some 25 shared
-# libraries that a run whose words are all in the dictionary never needs.
-# Its soname is the real file's name up to the major version (libespeak-ng.so.1.1.51 -> libespeak-ng.so.1).
+# espeak-ng, liblo and MeCab are opened with dlopen on first use (src/core/espeak.cpp, src/stream/vmc_sender.cpp,
+# src/text/japanese.cpp), not linked: espeak-ng's audio output pulls in some 25 shared libraries that a run whose
+# words are all in the dictionary never needs, only `stream --vmc` sends OSC and only Japanese needs MeCab; their
+# headers are enough here.
+include(cmake/soname.cmake)
 list(GET ESPEAK_LINK_LIBRARIES 0 VOCALIP_ESPEAK_LIBRARY)
-file(REAL_PATH ${VOCALIP_ESPEAK_LIBRARY} VOCALIP_ESPEAK_LIBRARY)
-get_filename_component(VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_LIBRARY} NAME)
-string(REGEX MATCH "^.*\\.so\\.[0-9]+" VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_SONAME})
-if(NOT VOCALIP_ESPEAK_SONAME)
-  message(FATAL_ERROR "cannot tell the soname of ${VOCALIP_ESPEAK_LIBRARY} (expected libespeak-ng.so.N...)")
-endif()
+vocalip_soname(VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_LIBRARY})
+find_library(VOCALIP_LIBLO_LIBRARY lo HINTS ${LIBLO_LIBRARY_DIRS} REQUIRED)
+vocalip_soname(VOCALIP_LIBLO_SONAME ${VOCALIP_LIBLO_LIBRARY})
+vocalip_soname(VOCALIP_MECAB_SONAME ${MECAB_LIBRARY})
+target_include_directories(vocalip_lib PRIVATE ${LIBLO_INCLUDE_DIRS})
 target_compile_definitions(vocalip_lib PRIVATE
   VOCALIP_POCKETSPHINX_MODEL_DIR="${VOCALIP_POCKETSPHINX_MODEL_DIR}"
   VOCALIP_MECAB_DIC_DIR="${VOCALIP_MECAB_DIC_DIR}"
   VOCALIP_ESPEAK_DATA_DIR="${VOCALIP_ESPEAK_DATA_DIR}")
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/espeak.cpp PROPERTIES
   COMPILE_DEFINITIONS VOCALIP_ESPEAK_SONAME="${VOCALIP_ESPEAK_SONAME}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/stream/vmc_sender.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOCALIP_LIBLO_SONAME="${VOCALIP_LIBLO_SONAME}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/text/japanese.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOCALIP_MECAB_SONAME="${VOCALIP_MECAB_SONAME}")
 target_link_libraries(vocalip_lib PUBLIC
-  vocalip_headers PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} ${MECAB_LIBRARY} ${CMAKE_DL_LIBS}
-  PkgConfig::LIBLO)
+  vocalip_headers PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} ${CMAKE_DL_LIBS})
 
 # capture/ and render/: each an object library, linked into a static library (with vocalip_lib, for tests,
 # benches and fuzzers) and into the CLI's plugin of its command.

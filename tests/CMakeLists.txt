@@ -23,6 +23,8 @@ target_link_libraries(render_test PRIVATE vocalip_render)
 
 # vocalip view's test talks HTTP to the running command (cpp-httplib, found beside the vocalip target).
 target_link_libraries(view_test PRIVATE PkgConfig::HTTPLIB)
+# The VMC test receives what vocalip sends with liblo's server (vocalip itself opens liblo with dlopen).
+target_link_libraries(vmc_test PRIVATE PkgConfig::LIBLO)
 
 # Browser tests: node scripts driving Debian's Chromium through playwright-core. Exit code 77 (no Chromium or
 # no web/node_modules) is reported as skipped.

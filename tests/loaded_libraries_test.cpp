@@ -1,7 +1,8 @@
 // What a run of the CLI loads: ffmpeg's libraries and dlib (capture), cairo (render) and cpp-httplib (view) only
 // in the plugin of their command (src/cli/plugin_commands.h), so that every other command starts fast and small;
-// espeak-ng only when a run needs it; nothing but libc for `--version` (the launcher, src/cli/launcher/main.cpp);
-// and a missing plugin is one clear line. The dynamic loader's own log (LD_DEBUG=libs) says what was loaded.
+// liblo, MeCab and espeak-ng only when a run needs them; nothing but libc for `--version` (the launcher,
+// src/cli/launcher/main.cpp); and a missing plugin is one clear line. The dynamic loader's own log
+// (LD_DEBUG=libs) says what was loaded.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -59,6 +60,21 @@ TEST(LoadedLibraries, VersionLoadsOnlyLibc) {
   ASSERT_NE(log.find("libc.so"), std::string::npos) << "no loader log for vocalip --version";
   for (const std::string library : {"vocalip_cli.so", "libstdc++", "libpocketsphinx", "libsndfile", "libmecab"})
     EXPECT_EQ(log.find(library), std::string::npos) << "vocalip --version loaded " << library;
+}
+
+TEST(LoadedLibraries, EnglishWithoutVmcLoadsNeitherMecabNorLiblo) {
+  TempDir dir;
+  for (const std::string command :
+       {"animate " + quoted(kExampleAudio) + " --text-file " + quoted(kExampleText) + " -q -o " + quoted(dir / "a.json"),
+        std::string("stream --text hello")}) {
+    const std::string log = loader_log(command);
+    ASSERT_NE(log.find("libpocketsphinx"), std::string::npos) << "no loader log for vocalip " << command;
+    EXPECT_EQ(log.find("libmecab"), std::string::npos) << "vocalip " << command << " loaded libmecab";
+    EXPECT_EQ(log.find("liblo."), std::string::npos) << "vocalip " << command << " loaded liblo";
+  }
+  EXPECT_NE(loader_log("align " + quoted(kExampleAudio) + " --text 'こんにちは' --lang ja -q -o " + quoted(dir / "j.lab"))
+                .find("libmecab"),
+            std::string::npos);
 }
 
 TEST(LoadedLibraries, EspeakIsLoadedOnlyForAWordTheDictionaryLacks) {

@@ -1,5 +1,6 @@
 #include "stream/vmc_sender.h"
 
+#include <dlfcn.h>
 #include <lo/lo.h>
 #include <netdb.h>
 #include <sys/socket.h>
@@ -9,6 +10,47 @@
 #include "core/error.h"
 
 namespace vocalip {
+namespace {
+
+// liblo is opened on first use, not linked: only `stream --vmc` sends OSC, and loading it (with its threads
+// library) cost every other run about 1.5 ms. It is never closed.
+struct Liblo {
+  decltype(&lo_address_new) address_new = nullptr;
+  decltype(&lo_address_free) address_free = nullptr;
+  decltype(&lo_address_errstr) address_errstr = nullptr;
+  decltype(&lo_bundle_new) bundle_new = nullptr;
+  decltype(&lo_bundle_add_message) bundle_add_message = nullptr;
+  decltype(&lo_bundle_free_recursive) bundle_free_recursive = nullptr;
+  decltype(&lo_message_new) message_new = nullptr;
+  decltype(&lo_message_add_string) message_add_string = nullptr;
+  decltype(&lo_message_add_float) message_add_float = nullptr;
+  decltype(&lo_send_bundle) send_bundle = nullptr;
+  bool loaded = false;
+
+  // Throws Error if liblo cannot be loaded.
+  static const Liblo& get() {
+    static const Liblo library;
+    if (!library.loaded) throw Error(std::string("cannot load liblo's library ") + VOCALIP_LIBLO_SONAME + "; install liblo7");
+    return library;
+  }
+
+ private:
+  Liblo() {
+    void* library = dlopen(VOCALIP_LIBLO_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) return;
+    auto symbol = [library]<typename Function>(Function& function, const char* name) {
+      function = reinterpret_cast<Function>(dlsym(library, name));
+      return function != nullptr;
+    };
+    loaded = symbol(address_new, "lo_address_new") && symbol(address_free, "lo_address_free") &&
+             symbol(address_errstr, "lo_address_errstr") && symbol(bundle_new, "lo_bundle_new") &&
+             symbol(bundle_add_message, "lo_bundle_add_message") && symbol(bundle_free_recursive, "lo_bundle_free_recursive") &&
+             symbol(message_new, "lo_message_new") && symbol(message_add_string, "lo_message_add_string") &&
+             symbol(message_add_float, "lo_message_add_float") && symbol(send_bundle, "lo_send_bundle");
+  }
+};
+
+}  // namespace
 
 VmcAddress parse_vmc_address(std::string_view host_port) {
   const std::string usage = "give --vmc HOST:PORT, e.g. --vmc 127.0.0.1:39539 (the receiving app's VMC port)";
@@ -55,27 +97,28 @@ VmcSender::VmcSender(const VmcAddress& address, std::vector<std::string> blend_n
                 "); give the receiving app's address, e.g. 127.0.0.1");
   }
   freeaddrinfo(found);
-  address_ = lo_address_new(address.host.c_str(), address.port.c_str());
+  address_ = Liblo::get().address_new(address.host.c_str(), address.port.c_str());
   if (!address_) {
     throw Error("--vmc " + where_ + ": cannot make an OSC address for it");
   }
 }
 
-VmcSender::~VmcSender() { lo_address_free(lo_address(address_)); }
+VmcSender::~VmcSender() { Liblo::get().address_free(lo_address(address_)); }
 
 void VmcSender::send(const StreamFrame& frame) {
-  lo_bundle bundle = lo_bundle_new(LO_TT_IMMEDIATE);
+  const Liblo& lo = Liblo::get();
+  lo_bundle bundle = lo.bundle_new(LO_TT_IMMEDIATE);
   for (size_t n = 0; n < names_.size() && n < frame.weights.size(); ++n) {
-    lo_message value = lo_message_new();
-    lo_message_add_string(value, names_[n].c_str());
-    lo_message_add_float(value, float(frame.weights[n]));
-    lo_bundle_add_message(bundle, "/VMC/Ext/Blend/Val", value);
+    lo_message value = lo.message_new();
+    lo.message_add_string(value, names_[n].c_str());
+    lo.message_add_float(value, float(frame.weights[n]));
+    lo.bundle_add_message(bundle, "/VMC/Ext/Blend/Val", value);
   }
-  lo_bundle_add_message(bundle, "/VMC/Ext/Blend/Apply", lo_message_new());
-  const int sent = lo_send_bundle(lo_address(address_), bundle);
-  lo_bundle_free_recursive(bundle);
+  lo.bundle_add_message(bundle, "/VMC/Ext/Blend/Apply", lo.message_new());
+  const int sent = lo.send_bundle(lo_address(address_), bundle);
+  lo.bundle_free_recursive(bundle);
   if (sent < 0)
-    throw Error("cannot send VMC to " + where_ + ": " + std::string(lo_address_errstr(lo_address(address_))) +
+    throw Error("cannot send VMC to " + where_ + ": " + std::string(lo.address_errstr(lo_address(address_))) +
                 "; check the address and that the network reaches it");
 }
 

@@ -1,5 +1,6 @@
 #include "text/japanese.h"
 
+#include <dlfcn.h>
 #include <mecab.h>
 #include <unistd.h>
 
@@ -338,6 +339,31 @@ class PrivateDictionaryDir {
   std::filesystem::path path_;
 };
 
+// MeCab is opened on first use, not linked: only Japanese text needs it, and loading it cost every other run
+// about 1.3 ms. Its C entry points are looked up; the C model is its C++ MeCab::Model (libmecab.cpp casts one to
+// the other), whose virtual functions need no symbols. It is never closed.
+struct Mecab {
+  decltype(&mecab_model_new) model_new = nullptr;
+  decltype(&mecab_strerror) error_text = nullptr;
+
+  // Throws Error if MeCab cannot be loaded.
+  static const Mecab& get() {
+    static const Mecab library;
+    if (!library.model_new || !library.error_text)
+      throw Error(std::string("cannot load MeCab's library ") + VOCALIP_MECAB_SONAME + "; install libmecab2");
+    return library;
+  }
+  std::string last_error() const { return error_text(nullptr); }
+
+ private:
+  Mecab() {
+    void* library = dlopen(VOCALIP_MECAB_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) return;
+    model_new = reinterpret_cast<decltype(model_new)>(dlsym(library, "mecab_model_new"));
+    error_text = reinterpret_cast<decltype(error_text)>(dlsym(library, "mecab_strerror"));
+  }
+};
+
 MeCab::Model* load_model(const std::filesystem::path& dictionary_dir) {
   for (const char* name : {"sys.dic", "unk.dic", "matrix.bin", "char.bin"})
     if (!std::filesystem::exists(dictionary_dir / name))
@@ -350,9 +376,10 @@ MeCab::Model* load_model(const std::filesystem::path& dictionary_dir) {
   std::vector<std::string> args = {"mecab", "-d", dicdir, "-r", rcfile};
   std::vector<char*> argv;
   for (auto& arg : args) argv.push_back(arg.data());
-  MeCab::Model* model = MeCab::Model::create(int(argv.size()), argv.data());
+  const Mecab& mecab = Mecab::get();
+  auto* model = reinterpret_cast<MeCab::Model*>(mecab.model_new(int(argv.size()), argv.data()));
   if (!model)
-    throw Error("cannot load the MeCab dictionary in " + dictionary_dir.string() + " (" + MeCab::getLastError() +
+    throw Error("cannot load the MeCab dictionary in " + dictionary_dir.string() + " (" + mecab.last_error() +
                 "); reinstall open-jtalk-mecab-naist-jdic");
   return model;
 }
@@ -478,7 +505,7 @@ struct JapaneseFrontEnd::Impl {
 JapaneseFrontEnd::JapaneseFrontEnd(const std::filesystem::path& dictionary_dir) : impl_(std::make_unique<Impl>()) {
   impl_->model.reset(load_model(dictionary_dir));
   impl_->tagger.reset(impl_->model->createTagger());
-  if (!impl_->tagger) throw Error(std::string("cannot start MeCab: ") + MeCab::getLastError());
+  if (!impl_->tagger) throw Error("cannot start MeCab: " + Mecab::get().last_error());
 }
 JapaneseFrontEnd::~JapaneseFrontEnd() = default;
 JapaneseFrontEnd::JapaneseFrontEnd(JapaneseFrontEnd&&) noexcept = default;
