@@ -57,7 +57,9 @@ list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/(cli|capture|render)/")
 add_library(vocalip_lib STATIC ${VOCALIP_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_data.cpp)
 set_target_properties(vocalip_lib PROPERTIES OUTPUT_NAME vocalip POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vocalip_lib PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS} ${ESPEAK_INCLUDE_DIRS})
-target_compile_options(vocalip_lib PRIVATE -Wall -Wextra)
+# Position-independent (for vocalip_cli.so) but not interposable: a function may be inlined into its callers in its
+# own file, as in an executable (vocalip_cli.so binds its calls to itself anyway, -Bsymbolic-functions below).
+target_compile_options(vocalip_lib PRIVATE -Wall -Wextra -fno-semantic-interposition)
 # The senone scorer rounds every step of a Gaussian density as PocketSphinx does: no fused multiply-add.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/align/senone_scorer.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # espeak-ng, liblo and MeCab are opened with dlopen on first use (src/core/espeak.cpp, src/stream/vmc_sender.cpp,
