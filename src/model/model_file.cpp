@@ -247,7 +247,11 @@ UnitModel parse_model(std::string_view bytes, std::string_view source_name) {
     model.vowel_targets.push_back(std::move(v));
   }
   const size_t samples = model.samples_per_part[0] + model.samples_per_part[1] + model.samples_per_part[2];
-  for (size_t i = 0, n = r.count(41 + 8 * samples); i < n; ++i) {
+  // Reserved (the count is checked against the data first): the built-in model's 1,072 units are parsed on every
+  // run, and growing the vectors moved them and their samples about again and again.
+  const size_t unit_count = r.count(41 + 8 * samples);
+  model.units.reserve(unit_count);
+  for (size_t i = 0, n = unit_count; i < n; ++i) {
     Unit u;
     u.key = read_key(r);
     if (!target_names.count(u.key.vowel)) r.corrupt("a unit has an unknown vowel target");
@@ -261,12 +265,14 @@ UnitModel parse_model(std::string_view bytes, std::string_view source_name) {
       d = r.f32();
       if (d < 0) r.corrupt("a negative duration");
     }
-    for (int part = 0; part < 3; ++part)
+    for (int part = 0; part < 3; ++part) {
+      u.parts[part].reserve(model.samples_per_part[part]);
       for (uint16_t k = 0; k < model.samples_per_part[part]; ++k) {
         LipPoint p;
         p.width = r.f32(), p.height = r.f32();
         u.parts[part].push_back(p);
       }
+    }
     model.units.push_back(std::move(u));
   }
   for (size_t i = 0, n = r.count(20); i < n; ++i) {
