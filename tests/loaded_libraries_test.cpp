@@ -58,7 +58,11 @@ TEST(LoadedLibraries, CommandsOtherThanCaptureRenderAndViewLoadNoneOfTheirLibrar
 TEST(LoadedLibraries, VersionLoadsOnlyLibc) {
   const std::string log = loader_log("--version");
   ASSERT_NE(log.find("libc.so"), std::string::npos) << "no loader log for vocalip --version";
-  for (const std::string library : {"vocalip_cli.so", "libstdc++", "libpocketsphinx", "libsndfile", "libmecab"})
+  std::vector<std::string> unwanted = {"vocalip_cli.so", "libpocketsphinx", "libsndfile", "libmecab"};
+#ifndef __SANITIZE_ADDRESS__  // the sanitizers' runtime, which every program of that build links, brings libstdc++
+  unwanted.push_back("libstdc++");
+#endif
+  for (const std::string& library : unwanted)
     EXPECT_EQ(log.find(library), std::string::npos) << "vocalip --version loaded " << library;
 }
 
