@@ -58,28 +58,34 @@ list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/(cli|capture|render)/")
 add_library(vocalip_lib STATIC ${VOCALIP_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_data.cpp)
 set_target_properties(vocalip_lib PROPERTIES OUTPUT_NAME vocalip POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vocalip_lib PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS} ${ESPEAK_INCLUDE_DIRS})
-target_compile_options(vocalip_lib PRIVATE -Wall -Wextra)
+# Position-independent (for vocalip_cli.so) but not interposable: a function may be inlined into its callers in its
+# own file, as in an executable (vocalip_cli.so binds its calls to itself anyway, -Bsymbolic-functions below).
+target_compile_options(vocalip_lib PRIVATE -Wall -Wextra -fno-semantic-interposition)
 # The senone scorer rounds every step of a Gaussian density as PocketSphinx does: no fused multiply-add.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/align/senone_scorer.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# espeak-ng is opened with dlopen on first use (src/core/espeak.cpp): its audio output pulls in some 25 shared
-# libraries that a run whose words are all in the dictionary never needs.
-# Its soname is the real file's name up to the major version (libespeak-ng.so.1.1.51 -> libespeak-ng.so.1).
+# espeak-ng, liblo and MeCab are opened with dlopen on first use (src/core/espeak.cpp, src/stream/vmc_sender.cpp,
+# src/text/japanese.cpp), not linked: espeak-ng's audio output pulls in some 25 shared libraries that a run whose
+# words are all in the dictionary never needs, only `stream --vmc` sends OSC and only Japanese needs MeCab; their
+# headers are enough here.
+include(cmake/soname.cmake)
 list(GET ESPEAK_LINK_LIBRARIES 0 VOCALIP_ESPEAK_LIBRARY)
-file(REAL_PATH ${VOCALIP_ESPEAK_LIBRARY} VOCALIP_ESPEAK_LIBRARY)
-get_filename_component(VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_LIBRARY} NAME)
-string(REGEX MATCH "^.*\\.so\\.[0-9]+" VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_SONAME})
-if(NOT VOCALIP_ESPEAK_SONAME)
-  message(FATAL_ERROR "cannot tell the soname of ${VOCALIP_ESPEAK_LIBRARY} (expected libespeak-ng.so.N...)")
-endif()
+vocalip_soname(VOCALIP_ESPEAK_SONAME ${VOCALIP_ESPEAK_LIBRARY})
+find_library(VOCALIP_LIBLO_LIBRARY lo HINTS ${LIBLO_LIBRARY_DIRS} REQUIRED)
+vocalip_soname(VOCALIP_LIBLO_SONAME ${VOCALIP_LIBLO_LIBRARY})
+vocalip_soname(VOCALIP_MECAB_SONAME ${MECAB_LIBRARY})
+target_include_directories(vocalip_lib PRIVATE ${LIBLO_INCLUDE_DIRS})
 target_compile_definitions(vocalip_lib PRIVATE
   VOCALIP_POCKETSPHINX_MODEL_DIR="${VOCALIP_POCKETSPHINX_MODEL_DIR}"
   VOCALIP_MECAB_DIC_DIR="${VOCALIP_MECAB_DIC_DIR}"
   VOCALIP_ESPEAK_DATA_DIR="${VOCALIP_ESPEAK_DATA_DIR}")
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/espeak.cpp PROPERTIES
   COMPILE_DEFINITIONS VOCALIP_ESPEAK_SONAME="${VOCALIP_ESPEAK_SONAME}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/stream/vmc_sender.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOCALIP_LIBLO_SONAME="${VOCALIP_LIBLO_SONAME}")
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/text/japanese.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOCALIP_MECAB_SONAME="${VOCALIP_MECAB_SONAME}")
 target_link_libraries(vocalip_lib PUBLIC
-  vocalip_headers PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} ${MECAB_LIBRARY} ${CMAKE_DL_LIBS}
-  PkgConfig::LIBLO)
+  vocalip_headers PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} ${CMAKE_DL_LIBS})
 
 # capture/ and render/: each an object library, linked into a static library (with vocalip_lib, for tests,
 # benches and fuzzers) and into the CLI's plugin of its command.
@@ -97,18 +103,30 @@ foreach(stage capture render)
   target_link_libraries(vocalip_${stage} PUBLIC vocalip_lib ${VOCALIP_${STAGE}_LIBRARIES})
 endforeach()
 
-# The CLI. capture, render and view run in plugins, vocalip_<command>.so, that the binary opens with dlopen only
-# for their command (src/cli/plugin_commands.h): the other commands never load ffmpeg's libraries, dlib, cairo
-# or cpp-httplib. A plugin holds only its command and stage; everything else it calls is in the binary, which
-# therefore has all of vocalip_lib and exports its symbols.
+# The CLI. The vocalip binary is a launcher (src/cli/launcher/) that links libc alone: it opens vocalip_cli.so,
+# every command and all of vocalip_lib, with dlopen (so `vocalip --version` loads none of its libraries). capture,
+# render and view run in plugins, vocalip_<command>.so, that vocalip_cli.so opens with dlopen only for their
+# command (src/cli/plugin_commands.h): the other commands never load ffmpeg's libraries, dlib, cairo or
+# cpp-httplib. A plugin holds only its command and stage; everything else it calls is in vocalip_cli.so, which
+# therefore has all of vocalip_lib and exports its symbols (binding its own calls to them at link time,
+# -Bsymbolic-functions, so that loading it looks up only the symbols of other libraries).
 file(GLOB VOCALIP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 set(VOCALIP_PLUGIN_INSTALL_DIR lib/vocalip)
-add_executable(vocalip ${VOCALIP_CLI_SOURCES})
-set_target_properties(vocalip PROPERTIES ENABLE_EXPORTS ON)
-target_link_libraries(vocalip PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vocalip_lib>" CLI11::CLI11)
+add_library(vocalip_cli MODULE ${VOCALIP_CLI_SOURCES})
+set_target_properties(vocalip_cli PROPERTIES PREFIX "")
+target_link_libraries(vocalip_cli PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vocalip_lib>" CLI11::CLI11)
+target_link_options(vocalip_cli PRIVATE -Wl,--as-needed -Wl,-Bsymbolic-functions)
+target_compile_options(vocalip_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(vocalip_cli PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}"
+                                               VOCALIP_VERSION="${PROJECT_VERSION}")
+add_executable(vocalip ${CMAKE_SOURCE_DIR}/src/cli/launcher/main.cpp)
+target_include_directories(vocalip PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(vocalip PRIVATE ${CMAKE_DL_LIBS})
 target_link_options(vocalip PRIVATE -Wl,--as-needed)
-target_compile_options(vocalip PRIVATE -Wall -Wextra)
-target_compile_definitions(vocalip PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}")
+target_compile_options(vocalip PRIVATE -Wall -Wextra -fno-exceptions)
+target_compile_definitions(vocalip PRIVATE VOCALIP_PLUGIN_INSTALL_DIR="${VOCALIP_PLUGIN_INSTALL_DIR}"
+                                           VOCALIP_VERSION="${PROJECT_VERSION}")
+add_dependencies(vocalip vocalip_cli)
 set(VOCALIP_VIEWER_BUILD_DIR ${CMAKE_BINARY_DIR}/web)
 foreach(command capture render view)
   add_library(vocalip_${command}_plugin MODULE ${CMAKE_SOURCE_DIR}/src/cli/plugins/${command}.cpp)
@@ -116,7 +134,7 @@ foreach(command capture render view)
   target_compile_options(vocalip_${command}_plugin PRIVATE -Wall -Wextra)
   target_link_options(vocalip_${command}_plugin PRIVATE -Wl,--as-needed)
   target_link_libraries(vocalip_${command}_plugin PRIVATE vocalip_headers CLI11::CLI11)
-  add_dependencies(vocalip vocalip_${command}_plugin)
+  add_dependencies(vocalip_cli vocalip_${command}_plugin)
 endforeach()
 target_sources(vocalip_capture_plugin PRIVATE $<TARGET_OBJECTS:vocalip_capture_objects>)
 target_link_libraries(vocalip_capture_plugin PRIVATE ${VOCALIP_CAPTURE_LIBRARIES})
@@ -125,7 +143,7 @@ target_link_libraries(vocalip_render_plugin PRIVATE ${VOCALIP_RENDER_LIBRARIES})
 target_link_libraries(vocalip_view_plugin PRIVATE PkgConfig::HTTPLIB)
 target_compile_definitions(vocalip_view_plugin PRIVATE VOCALIP_VIEWER_BUILD_DIR="${VOCALIP_VIEWER_BUILD_DIR}")
 install(TARGETS vocalip vocalip_lib vocalip_capture vocalip_render)
-install(TARGETS vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
+install(TARGETS vocalip_cli vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
         LIBRARY DESTINATION ${VOCALIP_PLUGIN_INSTALL_DIR})
 
 # The web viewer of `vocalip view` (web/: three.js, three-vrm): Vite builds it into build/web, installed as
