@@ -513,7 +513,7 @@ int main(int argc, char** argv) {
       std::printf("voice only: recognised phones (align/phone_recognition.h); expected lips under the recogniser's confusions, "
                   "counted on each fold's training speakers (all of them: %s data/recognition/en_confusion.tsv)\n",
                   same_confusion ? "identical to the embedded"
-                                 : !cache.empty() ? "differs from the embedded: timelines from the cache are rounded to microseconds"
+                                 : !cache.empty() ? "differs from the embedded: the cached timelines are rounded to microseconds or older"
                                                   : "differs from the embedded; recount it with scripts/train_phone_confusion.sh");
     std::printf(
         "traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve; pooled rows "
