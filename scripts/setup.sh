@@ -15,7 +15,7 @@ packages=(
   libmecab-dev mecab-utils open-jtalk-mecab-naist-jdic open-jtalk
   libcli11-dev nlohmann-json3-dev
   hts-voice-nitech-jp-atr503-m001
-  sox time
+  sox time python3
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg
   libdlib-dev libdlib-data
   libcairo2-dev fonts-ipafont-gothic
