@@ -1,6 +1,5 @@
 #include "core/espeak.h"
 
-#include <dlfcn.h>
 #include <espeak-ng/speak_lib.h>
 
 #include <algorithm>
@@ -8,6 +7,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "core/shared_library.h"
 
 namespace vocalip::espeak {
 
@@ -48,12 +48,8 @@ class Library {
   // ALSA, X11, systemd) into every run, and most runs never read a word that the dictionary lacks. It is never
   // closed: espeak-ng keeps global state until the process exits.
   Library() {
-    void* library = dlopen(VOCALIP_ESPEAK_SONAME, RTLD_NOW | RTLD_LOCAL);
-    if (library == nullptr) return;
-    auto symbol = [library]<typename Function>(Function& function, const char* name) {
-      function = reinterpret_cast<Function>(dlsym(library, name));
-      return function != nullptr;
-    };
+    const SharedLibrary library(VOCALIP_ESPEAK_SONAME);
+    auto symbol = [&library](auto& function, const char* name) { return library.bind(function, name); };
     decltype(&espeak_Initialize) initialize = nullptr;
     decltype(&espeak_SetSynthCallback) set_synth_callback = nullptr;
     loaded_ = symbol(initialize, "espeak_Initialize") && symbol(set_synth_callback, "espeak_SetSynthCallback") &&

@@ -1,6 +1,5 @@
 #include "stream/vmc_sender.h"
 
-#include <dlfcn.h>
 #include <lo/lo.h>
 #include <netdb.h>
 #include <sys/socket.h>
@@ -8,6 +7,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/shared_library.h"
 
 namespace vocalip {
 namespace {
@@ -36,12 +36,8 @@ struct Liblo {
 
  private:
   Liblo() {
-    void* library = dlopen(VOCALIP_LIBLO_SONAME, RTLD_NOW | RTLD_LOCAL);
-    if (library == nullptr) return;
-    auto symbol = [library]<typename Function>(Function& function, const char* name) {
-      function = reinterpret_cast<Function>(dlsym(library, name));
-      return function != nullptr;
-    };
+    const SharedLibrary library(VOCALIP_LIBLO_SONAME);
+    auto symbol = [&library](auto& function, const char* name) { return library.bind(function, name); };
     loaded = symbol(address_new, "lo_address_new") && symbol(address_free, "lo_address_free") &&
              symbol(address_errstr, "lo_address_errstr") && symbol(bundle_new, "lo_bundle_new") &&
              symbol(bundle_add_message, "lo_bundle_add_message") && symbol(bundle_free_recursive, "lo_bundle_free_recursive") &&

@@ -1,6 +1,5 @@
 #include "text/japanese.h"
 
-#include <dlfcn.h>
 #include <mecab.h>
 #include <unistd.h>
 
@@ -14,6 +13,7 @@
 #include "core/embedded_data.h"
 #include "core/error.h"
 #include "core/input_limits.h"
+#include "core/shared_library.h"
 #include "core/tsv.h"
 
 namespace vocalip {
@@ -357,10 +357,9 @@ struct Mecab {
 
  private:
   Mecab() {
-    void* library = dlopen(VOCALIP_MECAB_SONAME, RTLD_NOW | RTLD_LOCAL);
-    if (library == nullptr) return;
-    model_new = reinterpret_cast<decltype(model_new)>(dlsym(library, "mecab_model_new"));
-    error_text = reinterpret_cast<decltype(error_text)>(dlsym(library, "mecab_strerror"));
+    const SharedLibrary library(VOCALIP_MECAB_SONAME);
+    library.bind(model_new, "mecab_model_new");
+    library.bind(error_text, "mecab_strerror");
   }
 };
 
