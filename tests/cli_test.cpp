@@ -131,12 +131,14 @@ TEST(Cli, WithoutATranscriptNoiseAndNearSilenceAreTheMouthAtRest) {
   for (const char* volume : {"0.002", "0.3"}) {  // room tone, and loud white noise
     const std::filesystem::path noise = dir / (std::string("noise") + volume + ".wav");
     ASSERT_EQ(std::system(("sox -n -r 16000 -c 1 " + quoted(noise) + " synth 2 whitenoise vol " + volume).c_str()), 0);
-    CommandResult result = run_cli("animate " + quoted(noise) + " -q -o -");
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-    const nlohmann::json weights = nlohmann::json::parse(result.out);
-    EXPECT_EQ(weights.at("weights").at("a").size(), 61u);
-    for (const auto& [target, values] : weights.at("weights").items())
-      for (double w : values) ASSERT_EQ(w, 0.0) << target << " " << volume;
+    for (const char* lang : {"", " --lang ja"}) {  // English and Japanese phone recognition
+      CommandResult result = run_cli("animate " + quoted(noise) + lang + " -q -o -");
+      ASSERT_EQ(result.exit_code, 0) << result.err;
+      const nlohmann::json weights = nlohmann::json::parse(result.out);
+      EXPECT_EQ(weights.at("weights").at("a").size(), 61u);
+      for (const auto& [target, values] : weights.at("weights").items())
+        for (double w : values) ASSERT_EQ(w, 0.0) << target << " " << volume << lang;
+    }
   }
 }
 

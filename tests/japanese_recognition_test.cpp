@@ -90,21 +90,6 @@ TEST(JapaneseRecognition, SilenceIsOnePauseAndTheMouthStaysAtRest) {
     for (double w : weights) EXPECT_EQ(w, 0.0);
 }
 
-TEST(JapaneseRecognition, NoiseIsTheMouthAtRest) {
-  testing::TempDir dir;
-  for (const char* volume : {"0.002", "0.3"}) {  // room tone, and loud white noise
-    const std::filesystem::path noise = dir / (std::string("noise") + volume + ".wav");
-    ASSERT_EQ(testing::run_shell("sox -n -r 16000 -c 1 " + quoted_path(noise) + " synth 2 whitenoise vol " + volume).exit_code,
-              0);
-    const testing::CommandResult result = testing::run_cli("animate " + quoted_path(noise) + " --lang ja -q -o -");
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-    const nlohmann::json weights = nlohmann::json::parse(result.out);
-    EXPECT_EQ(weights.at("weights").at("a").size(), 61u);
-    for (const auto& [target, values] : weights.at("weights").items())
-      for (double w : values) ASSERT_EQ(w, 0.0) << target << " " << volume;
-  }
-}
-
 TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
   testing::TempDir dir;
   const Audio audio = espeak_japanese(dir);
