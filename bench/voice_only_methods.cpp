@@ -32,7 +32,7 @@ PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training,
   for (size_t i = 0; i < training.size(); ++i)
     if (training[i].speaker != left_out && !training[i].timeline.low_confidence)
       count_phone_confusion(recognised[i], training[i].timeline, counts);
-  return parse_phone_confusion(phone_confusion_tsv(counts, ""), "counted confusions");
+  return phone_confusion_from_counts(counts);
 }
 
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,

@@ -109,16 +109,17 @@ TEST(PhoneConfusion, TheEmbeddedTableCoversTheRecognisersPhonesWithEnglishPhones
 }
 
 TEST(ExpectedLipMotion, DrawsReplacePhonesByTheirRowAndMergeEqualNeighbours) {
+  // Outcomes in phone-name order: IH is AA below 0.25, IH above.
   const PhoneConfusion c = parse_phone_confusion("IH\tIH\t3\nIH\tAA\t1\nN\tAA\t1\n", "test");
   const Timeline t = short_line();
   // Per segment: sil B IH N AA M sil.
-  const Timeline kept = draw_spoken_phones(t, c, {0.5, 0.5, 0.1, 0.0, 0.5, 0.5, 0.5});
+  const Timeline kept = draw_spoken_phones(t, c, {0.5, 0.5, 0.9, 0.0, 0.5, 0.5, 0.5});
   ASSERT_EQ(kept.segments.size(), 6u);  // N became AA and merged with the AA after it
   EXPECT_EQ(kept.segments[2].phone, "IH");
   EXPECT_EQ(kept.segments[3].phone, "AA");
   EXPECT_DOUBLE_EQ(kept.segments[3].start, 0.5);
   EXPECT_DOUBLE_EQ(kept.segments[3].end, 0.8);
-  const Timeline swapped = draw_spoken_phones(t, c, {0.5, 0.5, 0.9, 0.0, 0.5, 0.5, 0.5});
+  const Timeline swapped = draw_spoken_phones(t, c, {0.5, 0.5, 0.1, 0.0, 0.5, 0.5, 0.5});
   ASSERT_EQ(swapped.segments.size(), 5u);  // IH became AA too: B AA M
   EXPECT_EQ(swapped.segments[1].phone, "B");
   EXPECT_EQ(swapped.segments[2].phone, "AA");

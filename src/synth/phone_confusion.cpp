@@ -8,8 +8,19 @@
 
 namespace vocalip {
 
+PhoneConfusion phone_confusion_from_counts(const PhoneConfusionCounts& counts) {
+  PhoneConfusion confusion;
+  for (const auto& [recognised, row] : counts) {
+    double total = 0;
+    for (const auto& [phone, n] : row) total += double(n);
+    std::vector<PhoneConfusion::Outcome>& outcomes = confusion.given[recognised];
+    for (const auto& [phone, n] : row) outcomes.push_back({phone, double(n) / total});
+  }
+  return confusion;
+}
+
 PhoneConfusion parse_phone_confusion(std::string_view tsv, std::string_view source) {
-  std::map<std::string, std::vector<std::pair<std::string, long>>, std::less<>> counts;
+  PhoneConfusionCounts counts;
   for (const auto& row : parse_tsv(tsv)) {
     auto fail = [&](const std::string& what) {
       throw Error(std::string(source) + " line " + std::to_string(row.line) + ": " + what);
@@ -21,19 +32,10 @@ PhoneConfusion parse_phone_confusion(std::string_view tsv, std::string_view sour
     if (error != std::errc() || end != count.data() + count.size() || n <= 0)
       fail("count '" + count + "' is not a positive integer");
     if (row.fields[0].empty() || row.fields[1].empty()) fail("empty phone name");
-    auto& outcomes = counts[row.fields[0]];
-    for (const auto& [phone, m] : outcomes)
-      if (phone == row.fields[1]) fail("'" + row.fields[0] + "' recognised as '" + phone + "' is listed twice");
-    outcomes.emplace_back(row.fields[1], n);
+    if (!counts[row.fields[0]].emplace(row.fields[1], n).second)
+      fail("'" + row.fields[0] + "' recognised as '" + row.fields[1] + "' is listed twice");
   }
-  PhoneConfusion confusion;
-  for (const auto& [recognised, row] : counts) {
-    double total = 0;
-    for (const auto& [phone, n] : row) total += double(n);
-    std::vector<PhoneConfusion::Outcome>& outcomes = confusion.given[recognised];
-    for (const auto& [phone, n] : row) outcomes.push_back({phone, double(n) / total});
-  }
-  return confusion;
+  return phone_confusion_from_counts(counts);
 }
 
 const PhoneConfusion& default_phone_confusion() {

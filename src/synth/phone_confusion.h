@@ -16,9 +16,14 @@ struct PhoneConfusion {
     double probability;  // given the recognised phone; a row's outcomes sum to 1
     bool operator==(const Outcome&) const = default;
   };
-  std::map<std::string, std::vector<Outcome>, std::less<>> given;  // recognised phone -> outcomes, by phone name
+  // recognised phone -> its outcomes, in the spoken phones' name order
+  std::map<std::string, std::vector<Outcome>, std::less<>> given;
   bool operator==(const PhoneConfusion&) const = default;
 };
+
+// recognised -> spoken -> how many recognised segments were that (training/phone_confusion_counts.h counts them).
+using PhoneConfusionCounts = std::map<std::string, std::map<std::string, long>>;
+PhoneConfusion phone_confusion_from_counts(const PhoneConfusionCounts& counts);
 
 // Parses rows "recognised<TAB>spoken<TAB>count" (count a positive integer; '#' starts a comment). Throws Error
 // naming source and line for a malformed row.
