@@ -25,6 +25,8 @@ import os
 import statistics
 import sys
 
+import jsut_labels
+
 MIN_COUNT = 20
 VOICELESS = {"k", "ky", "s", "sh", "t", "ty", "ch", "ts", "h", "hy", "f", "p", "py", "cl"}
 VOWELS = {"a", "i", "u", "e", "o"}
@@ -35,21 +37,7 @@ BACKOFF = {
     "a:": "a", "i:": "i", "u:": "u", "e:": "e", "o:": "o",
 }
 HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT_SOURCE = os.path.join(HERE, "..", "..", "shared", "data", "jsut-label-monophone",
-                              "jsut_basic5000_monophone_align.tsv")
 PHONE_TABLE = os.path.join(HERE, "..", "data", "phones", "ja.tsv")
-
-
-def read_utterances(path):
-    """utt -> [(phone, duration_s)] in order."""
-    utterances = collections.OrderedDict()
-    with open(path, encoding="utf-8") as source:
-        for line in source:
-            if line.startswith("#") or not line.strip():
-                continue
-            utt, start, end, phone = line.rstrip("\n").split("\t")
-            utterances.setdefault(utt, []).append((phone, float(end) - float(start)))
-    return utterances
 
 
 def merge_long_vowels(phones):
@@ -111,8 +99,8 @@ def resolve(samples, phone, context):
 
 
 def main():
-    source = sys.argv[1] if len(sys.argv) > 1 else DEFAULT_SOURCE
-    samples = collect_samples(read_utterances(source))
+    source = sys.argv[1] if len(sys.argv) > 1 else jsut_labels.DEFAULT_SOURCE
+    samples = collect_samples(jsut_labels.read_utterances(source))
     print("# Japanese phone durations in seconds, derived by scripts/derive_ja_durations.py from the phone")
     print("# alignments of the JSUT corpus BASIC5000 subset (one female speaker, boundaries estimated by Julius):")
     print("# sarulab-speech/jsut-label @1978271c, CC BY-SA 4.0 (Koriyama, Takamichi et al.); these aggregate")

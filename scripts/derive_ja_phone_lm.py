@@ -30,13 +30,14 @@ import math
 import os
 import sys
 
+import jsut_labels
+
 DISCOUNT = 0.5
 MIN_TRIGRAM_COUNT = 2
 VOWELS = {"a", "i", "u", "e", "o"}
 PAUSES = {"pau", "sil", "cl"}
 HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE = os.environ.get("VOCALIP_JSUT_ALIGN", os.path.join(HERE, "..", "..", "shared", "data", "jsut-label-monophone",
-                                                           "jsut_basic5000_monophone_align.tsv"))
+SOURCE = os.environ.get("VOCALIP_JSUT_ALIGN", jsut_labels.DEFAULT_SOURCE)
 PHONE_TABLE = os.path.join(HERE, "..", "data", "phones", "ja.tsv")
 RECOGNISED_TABLE = os.path.join(HERE, "..", "data", "phones", "ja_recognised.tsv")
 OUTPUT = os.path.join(HERE, "..", "data", "phones", "ja_phones.arpa")
@@ -52,18 +53,6 @@ def acoustic_table():
             phone, _group, _targets, acoustic = line.rstrip("\n").split("\t")
             table[phone] = acoustic.split()
     return table
-
-
-def read_utterances(path):
-    """utt -> [phone] in order."""
-    utterances = collections.OrderedDict()
-    with open(path, encoding="utf-8") as source:
-        for line in source:
-            if line.startswith("#") or not line.strip():
-                continue
-            utt, _start, _end, phone = line.rstrip("\n").split("\t")
-            utterances.setdefault(utt, []).append(phone)
-    return utterances
 
 
 def vowel_alternatives():
@@ -101,7 +90,8 @@ def derive(path):
     table = acoustic_table()
     alternatives = vowel_alternatives()
     unigrams, bigrams, trigrams = collections.Counter(), collections.Counter(), collections.Counter()
-    for phones in read_utterances(path).values():
+    for utterance in jsut_labels.read_utterances(path).values():
+        phones = [phone for phone, _duration in utterance]
         seq = acoustic_positions(phones, table, alternatives)
         # Each position's count is shared equally among its alternatives.
         for i, position in enumerate(seq):
