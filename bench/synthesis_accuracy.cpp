@@ -241,6 +241,7 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
       {"phone_mismatch_cost", &o.motion.phone_mismatch_cost},
       {"duration_mismatch_cost", &o.motion.duration_mismatch_cost},
       {"typicality_cost", &o.motion.typicality_cost},
+      {"selection_temperature", &o.motion.selection_temperature},
       {"min_overlap", &o.motion.min_overlap},
       {"relax_seconds", &o.motion.relax_seconds},
       {"closed_height", &o.motion.closed_height},
@@ -440,7 +441,8 @@ int main(int argc, char** argv) {
       }
     }
 
-    SynthesisOptions first_instance = ours, gradient_descent = ours, no_enforcement = ours, vowels_only = ours;
+    SynthesisOptions first_instance = ours, least_energy = ours, gradient_descent = ours, no_enforcement = ours, vowels_only = ours;
+    least_energy.motion.selection_temperature = 0;
     gradient_descent.motion.solver = ScaleSolver::GradientDescent;
     vowels_only.blend.coarticulate_consonants = false;
     first_instance.motion.selection = UnitSelection::FirstInstance;
@@ -452,6 +454,8 @@ int main(int argc, char** argv) {
         {"baseline: Gaussian interpolation", [&](const Timeline& t, const UnitModel& m) { return gaussian_interpolation(t, m); }},
         {"ablation: no unit selection",
          [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, first_instance); }},
+        {"ablation: least-E instances alone (no selection temperature)",
+         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, least_energy); }},
         {"ablation: gradient descent",
          [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, gradient_descent); }},
         {"ablation: no closure enforcement",

@@ -73,13 +73,16 @@ void BM_Synthesize(benchmark::State& state) {
 }
 BENCHMARK(BM_Synthesize)->Arg(10)->Arg(60)->Arg(600)->Unit(benchmark::kMillisecond);
 
+// Second argument 0: the least-E instances alone (selection_temperature 0), what the mean over instances costs.
 void BM_LipMotionOnly(benchmark::State& state) {
   const Timeline timeline = concatenated(static_cast<double>(state.range(0)));
   const double speech = timeline.segments.back().end;
-  for (auto _ : state) benchmark::DoNotOptimize(estimate_lip_motion(timeline, corpus().model));
+  LipMotionOptions options;
+  if (state.range(1) == 0) options.selection_temperature = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(estimate_lip_motion(timeline, corpus().model, options));
   state.counters["speech_per_s"] = benchmark::Counter(speech, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_LipMotionOnly)->Arg(10)->Arg(600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LipMotionOnly)->Args({10, 1})->Args({10, 0})->Args({600, 1})->Args({600, 0})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -339,6 +339,24 @@ TEST(LipMotion, TypicalityCostPrefersTheInstancesTypicalOfTheKey) {
   EXPECT_GT(LipMotionOptions{}.typicality_cost, 0);
 }
 
+// Each vowel has a strong (1.0) and a weak (0.6) opening that fit the same: at the selection temperature the
+// vowel plays their mean, without it the one of least E.
+TEST(LipMotion, SelectionTemperaturePlaysTheMeanOfTheCandidates) {
+  const UnitModel model = made_model();
+  const Timeline timeline = timeline_of({{0, 0.5, "sil"}, {0.5, 0.58, "B"}, {0.58, 0.7, "AA"}, {0.7, 0.78, "P"}, {0.78, 1.3, "sil"}});
+  LipMotionOptions hard;
+  hard.selection_temperature = 0, hard.typicality_cost = 0, hard.enforce_bilabial_closure = false, hard.max_speed = 0;
+  LipMotionOptions soft = hard;
+  soft.selection_temperature = 1e3;  // far above any difference of E here: both candidates count alike
+  const double peak = kShapes[0].second.height, middle = 0.64;
+  const LipMotion least = estimate_lip_motion(timeline, model, hard), mean = estimate_lip_motion(timeline, model, soft);
+  const double strength = least.units.at(0).unit == model.instances.at({kAnyContext, "a", kAnyContext}).units[0] ? 1.0 : 0.6;
+  EXPECT_NEAR(least.trajectory.at(middle).height, strength * peak * least.units[0].scale, 1e-6);
+  EXPECT_NEAR(mean.trajectory.at(middle).height, 0.8 * peak * mean.units[0].scale, 1e-6);
+  EXPECT_EQ(mean.units[0].unit, least.units[0].unit);  // the placed unit is still the least-E one
+  EXPECT_GT(LipMotionOptions{}.selection_temperature, 0);
+}
+
 TEST(Synthesis, WeightsAreBoundedContinuousAndCloseAtBilabials) {
   const UnitModel model = made_model();
   const Timeline t = pause_timeline();

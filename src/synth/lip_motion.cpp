@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "phones/phone_set.h"
+#include "synth/instance_selection.h"
 #include "synth/timeline_check.h"
 #include "synth/unit_scales.h"
 
@@ -35,6 +36,9 @@ constexpr double kStep = 1.0 / kLipMotionRate;
 constexpr double kMinSourceSeconds = 1e-3;
 // Each round lowers E and there are finitely many instance choices; in practice two or three rounds settle.
 constexpr int kMaxSelectionRounds = 8;
+// A candidate less probable than this is left out of a span's mean (it would move a sample by less than 1e-3
+// of its range, and warping every candidate again costs as much as the selection).
+constexpr double kNegligibleMarginal = 1e-3;
 
 long grid_floor(double t) { return static_cast<long>(std::floor(t * kLipMotionRate + 1e-9)); }
 long grid_ceil(double t) { return static_cast<long>(std::ceil(t * kLipMotionRate - 1e-9)); }
@@ -172,12 +176,6 @@ double inner(const WarpedUnit& x, const WarpedUnit& y, const Overlap& overlap, d
 }
 
 // P, Q, R of every candidate pair across overlap i (unit_scales.h), for all candidates of both units.
-struct OverlapTerms {
-  std::vector<double> self_left;   // per candidate of unit i
-  std::vector<double> self_right;  // per candidate of unit i+1
-  std::vector<double> cross;       // [candidate of i][candidate of i+1], row-major
-};
-
 OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vector<WarpedUnit>& right,
                            const Overlap& overlap, double tau2) {
   OverlapTerms terms;
@@ -189,47 +187,24 @@ OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vecto
   return terms;
 }
 
-double pair_cost(const OverlapTerms& terms, size_t c, size_t d, size_t right_count, double a, double b) {
-  if (terms.cross.empty()) return 0;
-  return a * a * terms.self_left[c] - 2 * a * b * terms.cross[c * right_count + d] + b * b * terms.self_right[d];
-}
-
-// Viterbi over the chain: the instances minimising the overlap costs at the given scales (the prior does not
-// depend on the instances). Ties go to the earlier candidate, so the choice is deterministic.
-std::vector<size_t> best_instances(const std::vector<size_t>& counts, const std::vector<std::vector<double>>& target_costs,
-                                   const std::vector<OverlapTerms>& terms, const std::vector<double>& scales) {
-  const size_t n = counts.size();
-  std::vector<std::vector<size_t>> back(n);
-  std::vector<double> cost = target_costs[0];
-  for (size_t i = 1; i < n; ++i) {
-    std::vector<double> next(counts[i], std::numeric_limits<double>::infinity());
-    back[i].assign(counts[i], 0);
-    for (size_t d = 0; d < counts[i]; ++d) {
-      for (size_t c = 0; c < counts[i - 1]; ++c) {
-        const double total = cost[c] + pair_cost(terms[i - 1], c, d, counts[i], scales[i - 1], scales[i]);
-        if (total < next[d]) next[d] = total, back[i][d] = c;
-      }
-      next[d] += target_costs[i][d];
-    }
-    cost = std::move(next);
+// What span i plays: its chosen candidate, or with a selection temperature the mean of its candidates weighted
+// by their marginals (those below kNegligibleMarginal left out: they would not change a sample visibly).
+WarpedUnit span_unit(const UnitModel& model, const std::vector<uint32_t>& candidates, size_t chosen,
+                     const std::vector<double>* marginals, const VocalicSpan& span, std::pair<long, long> range,
+                     double max_stretch) {
+  WarpedUnit out = warp(model.units.at(candidates[chosen]), span.bounds, range.first, range.second, max_stretch);
+  if (!marginals) return out;
+  std::vector<LipSample> sum(out.values.size());
+  double total = 0;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const double p = (*marginals)[c];
+    if (p < kNegligibleMarginal) continue;
+    const WarpedUnit x = c == chosen ? out : warp(model.units.at(candidates[c]), span.bounds, range.first, range.second, max_stretch);
+    for (size_t k = 0; k < sum.size(); ++k) sum[k].width += p * x.values[k].width, sum[k].height += p * x.values[k].height;
+    total += p;
   }
-  std::vector<size_t> choice(n);
-  choice[n - 1] = static_cast<size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
-  for (size_t i = n - 1; i > 0; --i) choice[i - 1] = back[i][choice[i]];
-  return choice;
-}
-
-ScaleProblem scale_problem(const std::vector<OverlapTerms>& terms, const std::vector<size_t>& choice,
-                           const std::vector<size_t>& counts, double prior) {
-  ScaleProblem problem;
-  problem.prior = prior;
-  for (size_t i = 0; i + 1 < choice.size(); ++i) {
-    const bool joined = !terms[i].cross.empty();
-    problem.self_left.push_back(joined ? terms[i].self_left[choice[i]] : 0);
-    problem.self_right.push_back(joined ? terms[i].self_right[choice[i + 1]] : 0);
-    problem.cross.push_back(joined ? terms[i].cross[choice[i] * counts[i + 1] + choice[i + 1]] : 0);
-  }
-  return problem;
+  for (size_t k = 0; k < sum.size(); ++k) out.values[k] = {sum[k].width / total, sum[k].height / total};
+  return out;
 }
 
 // Fills the grid points no unit covers: from the last covered value the mouth relaxes to neutral, and from
@@ -333,11 +308,12 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   std::vector<std::vector<uint32_t>> candidates(n);
   std::vector<std::pair<long, long>> warp_range(n);  // grid indices each span's candidates are warped over
   std::vector<WarpedUnit> previous, current;
-  std::vector<size_t> counts(n);
-  std::vector<std::vector<double>> target_costs(n);
+  SelectionProblem problem;
+  problem.counts.resize(n);
+  problem.target_costs.resize(n);
+  std::vector<std::vector<double>>& target_costs = problem.target_costs;
   std::map<const KeyInstances*, std::vector<double>> atypicality_of;
   const double tau2 = options.gradient_time_scale * options.gradient_time_scale;
-  std::vector<OverlapTerms> terms;
   for (size_t i = 0; i < n; ++i) {
     const VocalicSpan& span = spans[i];
     PlacedUnit placed{span, {span.left, vowel_target(model, timeline.language, span.phone, span.part), span.right}, 0, 0, 1};
@@ -361,24 +337,27 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     current.clear();
     for (uint32_t u : candidates[i])
       current.push_back(warp(model.units.at(u), span.bounds, warp_range[i].first, warp_range[i].second, options.max_stretch));
-    if (i > 0) terms.push_back(overlap_terms(previous, current, overlaps[i - 1], tau2));
+    if (i > 0) problem.terms.push_back(overlap_terms(previous, current, overlaps[i - 1], tau2));
     std::swap(previous, current);
-    counts[i] = candidates[i].size();
+    problem.counts[i] = candidates[i].size();
     motion.units.push_back(std::move(placed));
   }
 
   std::vector<double> scales(n, 1.0);
   std::vector<size_t> choice;
   for (int round = 0; round < kMaxSelectionRounds; ++round) {
-    std::vector<size_t> next = best_instances(counts, target_costs, terms, scales);
+    std::vector<size_t> next = best_instances(problem, scales);
     if (next == choice) break;
     choice = std::move(next);
-    const ScaleProblem problem = scale_problem(terms, choice, counts, options.scale_prior);
-    scales = options.solver == ScaleSolver::Exact ? solve_scales_exact(problem) : solve_scales_gradient_descent(problem);
+    const ScaleProblem scaling = scale_problem(problem, choice, options.scale_prior);
+    scales = options.solver == ScaleSolver::Exact ? solve_scales_exact(scaling) : solve_scales_gradient_descent(scaling);
   }
-  motion.cost = scale_cost(scale_problem(terms, choice, counts, options.scale_prior), scales);
+  motion.cost = scale_cost(scale_problem(problem, choice, options.scale_prior), scales);
   for (size_t i = 0; i < n; ++i) motion.cost += target_costs[i][choice[i]];
   for (size_t i = 0; i < n; ++i) motion.units[i].unit = candidates[i][choice[i]], motion.units[i].scale = scales[i];
+
+  std::vector<std::vector<double>> marginals;
+  if (options.selection_temperature > 0) marginals = instance_marginals(problem, scales, options.selection_temperature);
 
   // Cross-fade the scaled units into one trajectory over the timeline.
   const long first = grid_floor(timeline.segments.front().start), last = grid_ceil(timeline.segments.back().end);
@@ -389,8 +368,8 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
     const bool joined_before = i > 0 && overlaps[i - 1].joined, joined_after = i + 1 < n && overlaps[i].joined;
     const double own_lo = joined_before ? overlaps[i - 1].lo : spans[i].bounds[0];
     const double own_hi = joined_after ? overlaps[i].hi : spans[i].bounds[3];
-    const WarpedUnit x = warp(model.units.at(candidates[i][choice[i]]), spans[i].bounds, warp_range[i].first,
-                              warp_range[i].second, options.max_stretch);
+    const WarpedUnit x = span_unit(model, candidates[i], choice[i], marginals.empty() ? nullptr : &marginals[i], spans[i],
+                                   warp_range[i], options.max_stretch);
     for (long k = std::max(first, grid_ceil(own_lo)); k <= std::min(last, grid_floor(own_hi)); ++k) {
       const double t = grid_time(k);
       double share = 1;

@@ -12,6 +12,9 @@
 // (Viterbi; with the scales fixed, the pairwise costs are exact), then the scales by the tridiagonal solve
 // (synth/unit_scales.h). Neither step can raise E, so it stops when the instances no longer change. The first
 // round therefore picks the instances that fit best at unit scale, which is what a unit is in the data.
+// With a selection temperature, each span then plays the mean of its candidates weighted by their probability
+// under exp(-E / T) (forward-backward over the chain at those scales): another speaker's one best chain is a
+// worse prediction of a new speaker's lips than what the well-fitting instances share.
 //
 // The overlaps are then cross-faded (raised cosine) into one trajectory. Where no unit covers the time (pauses
 // beyond a unit's own silence context, before the first and after the last unit) the mouth relaxes to neutral
@@ -53,6 +56,12 @@ struct LipMotionOptions {
   // out validation, pooled speech-frame height r of the trajectory: 0 -> 0.672, 0.05 -> 0.694, 0.1 -> 0.701,
   // 0.2 -> 0.693, 0.4 -> 0.692, 1 -> 0.690.
   double typicality_cost = 0.1;
+  // Model units^2 * s, as E. 0: each span plays the instance of least E (the poster's argmin). Above 0 it plays
+  // the mean of its candidates weighted by their probability under exp(-E / T) at the chosen scales
+  // (synth/instance_selection.h): the mean over all choices, of which the least E is the limit at T = 0. Leave-
+  // one-speaker-out validation, pooled speech height r trajectory / shown: 0 -> 0.711 / 0.707, 0.01 -> 0.739 /
+  // 0.724, 0.03 -> 0.743 / 0.726, 0.1 -> 0.734 / 0.713.
+  double selection_temperature = 0.03;
   // s: neighbours closer than this still cross-fade over at least this long. It also bridges the short
   // pauses (30-60 ms) the aligner puts between words spoken in one breath: the mouth does not relax there.
   double min_overlap = 0.1;
@@ -80,7 +89,7 @@ struct PlacedUnit {
   VocalicSpan span;
   UnitKey key;      // as requested, with the model's vowel target
   int backoff = 0;  // of the key whose instances were used (UnitLookup::backoff)
-  uint32_t unit = 0;  // index into UnitModel::units
+  uint32_t unit = 0;  // index into UnitModel::units: the instance of least E (the most probable one)
   double scale = 1;
 };
 
