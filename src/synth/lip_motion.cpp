@@ -20,7 +20,9 @@ double raised_cosine(double u) {
 }
 
 namespace {
-double closed_half_width(const PhoneSegment& bilabial) { return std::max((bilabial.end - bilabial.start) / 4, kMinClosedSeconds / 2); }
+double closed_half_width(const PhoneSegment& bilabial) {
+  return std::max((bilabial.end - bilabial.start) / 4, kMinClosedSeconds / 2);
+}
 }  // namespace
 
 double closure_factor(double t, const PhoneSegment& bilabial) {
@@ -50,7 +52,8 @@ double target_cost(const Unit& unit, const VocalicSpan& span, const LipMotionOpt
   double cost = unit.phone == span.phone && unit.phone_part == span.part ? 0 : options.phone_mismatch_cost;
   for (int part = 0; part < 3; ++part) {
     const double source = unit.durations[part], target = span.duration(part);
-    if (source >= kMinSourceSeconds && target > 0) cost += options.duration_mismatch_cost * std::pow(std::log(target / source), 2);
+    if (source >= kMinSourceSeconds && target > 0)
+      cost += options.duration_mismatch_cost * std::pow(std::log(target / source), 2);
   }
   return cost;
 }
@@ -125,20 +128,30 @@ struct WarpedUnit {
   }
 };
 
-WarpedUnit warp(const Unit& unit, const std::array<double, 4>& bounds, long first, long last, double max_stretch) {
-  WarpedUnit out;
-  out.first = first;
-  out.values.reserve(static_cast<size_t>(last - first + 1));
+// Adds weight times the unit warped onto the span to sum[k - first] for k in [first, last].
+void add_warped(const Unit& unit, const std::array<double, 4>& bounds, long first, long last, double max_stretch, double weight,
+                std::vector<LipSample>& sum) {
   for (long k = first; k <= last; ++k) {
     const double t = grid_time(k);
     int part = kVowelPart;
-    if (t < bounds[1] && bounds[1] > bounds[0]) part = kLeftPart;
-    else if (t > bounds[2] && bounds[3] > bounds[2]) part = kRightPart;
+    if (t < bounds[1] && bounds[1] > bounds[0])
+      part = kLeftPart;
+    else if (t > bounds[2] && bounds[3] > bounds[2])
+      part = kRightPart;
     const double target = bounds[part + 1] - bounds[part];
     const double tau = target > 0 ? part_time(part, t - bounds[part], unit.durations[part], target, max_stretch)
                                   : (t < bounds[part] ? 0.0 : 1.0);
-    out.values.push_back(sample_part(unit.parts[part], tau));
+    const LipSample v = sample_part(unit.parts[part], tau);
+    LipSample& out = sum[static_cast<size_t>(k - first)];
+    out.width += weight * v.width, out.height += weight * v.height;
   }
+}
+
+WarpedUnit warp(const Unit& unit, const std::array<double, 4>& bounds, long first, long last, double max_stretch) {
+  WarpedUnit out;
+  out.first = first;
+  out.values.resize(static_cast<size_t>(last - first + 1));
+  add_warped(unit, bounds, first, last, max_stretch, 1, out.values);
   const size_t n = out.values.size();
   out.slopes.resize(n);
   for (size_t k = 0; k < n; ++k) {
@@ -176,8 +189,8 @@ double inner(const WarpedUnit& x, const WarpedUnit& y, const Overlap& overlap, d
 }
 
 // P, Q, R of every candidate pair across overlap i (unit_scales.h), for all candidates of both units.
-OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vector<WarpedUnit>& right,
-                           const Overlap& overlap, double tau2) {
+OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vector<WarpedUnit>& right, const Overlap& overlap,
+                           double tau2) {
   OverlapTerms terms;
   if (!overlap.joined) return terms;
   for (const WarpedUnit& x : left) terms.self_left.push_back(inner(x, x, overlap, tau2));
@@ -187,30 +200,32 @@ OverlapTerms overlap_terms(const std::vector<WarpedUnit>& left, const std::vecto
   return terms;
 }
 
-// What span i plays: its chosen candidate, or with a selection temperature the mean of its candidates weighted
-// by their marginals (those below kNegligibleMarginal left out: they would not change a sample visibly).
+// What span i plays (values only: the cross-fade needs no slopes): its chosen candidate, or with a selection
+// temperature the mean of its candidates weighted by their marginals (those below kNegligibleMarginal left out).
 WarpedUnit span_unit(const UnitModel& model, const std::vector<uint32_t>& candidates, size_t chosen,
                      const std::vector<double>* marginals, const VocalicSpan& span, std::pair<long, long> range,
                      double max_stretch) {
-  WarpedUnit out = warp(model.units.at(candidates[chosen]), span.bounds, range.first, range.second, max_stretch);
-  if (!marginals) return out;
-  std::vector<LipSample> sum(out.values.size());
-  double total = 0;
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    const double p = (*marginals)[c];
-    if (p < kNegligibleMarginal) continue;
-    const WarpedUnit x = c == chosen ? out : warp(model.units.at(candidates[c]), span.bounds, range.first, range.second, max_stretch);
-    for (size_t k = 0; k < sum.size(); ++k) sum[k].width += p * x.values[k].width, sum[k].height += p * x.values[k].height;
-    total += p;
+  WarpedUnit out;
+  out.first = range.first;
+  out.values.resize(static_cast<size_t>(range.second - range.first + 1));
+  if (!marginals) {
+    add_warped(model.units.at(candidates[chosen]), span.bounds, range.first, range.second, max_stretch, 1, out.values);
+    return out;
   }
-  for (size_t k = 0; k < sum.size(); ++k) out.values[k] = {sum[k].width / total, sum[k].height / total};
+  double total = 0;
+  for (size_t c = 0; c < candidates.size(); ++c)
+    if ((*marginals)[c] >= kNegligibleMarginal) total += (*marginals)[c];
+  for (size_t c = 0; c < candidates.size(); ++c)
+    if ((*marginals)[c] >= kNegligibleMarginal)
+      add_warped(model.units.at(candidates[c]), span.bounds, range.first, range.second, max_stretch, (*marginals)[c] / total,
+                 out.values);
   return out;
 }
 
 // Fills the grid points no unit covers: from the last covered value the mouth relaxes to neutral, and from
 // neutral it moves to the next covered value, each within relax_seconds (or the gap, if shorter).
-void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& covered, long first_index,
-                     double relax_seconds, bool rest_at_start, bool rest_at_end) {
+void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& covered, long first_index, double relax_seconds,
+                     bool rest_at_start, bool rest_at_end) {
   const size_t n = values.size();
   size_t k = 0;
   while (k < n) {
@@ -226,10 +241,10 @@ void relax_in_pauses(std::vector<LipSample>& values, const std::vector<bool>& co
     // At the start and end of the timeline the mouth is at rest: a leading or trailing pause moves between
     // neutral and the speech within its own length.
     const double t_first = grid_time(first_index), t_last = grid_time(first_index + static_cast<long>(n) - 1);
-    const double relax = has_before && has_after        ? std::min(relax_seconds, t_after - t_before)
-                         : has_after && rest_at_start  ? std::min(relax_seconds, t_after - t_first)
-                         : has_before && rest_at_end   ? std::min(relax_seconds, t_last - t_before)
-                                                       : relax_seconds;
+    const double relax = has_before && has_after      ? std::min(relax_seconds, t_after - t_before)
+                         : has_after && rest_at_start ? std::min(relax_seconds, t_after - t_first)
+                         : has_before && rest_at_end  ? std::min(relax_seconds, t_last - t_before)
+                                                      : relax_seconds;
     const LipSample before = has_before ? values[k - 1] : LipSample{};
     const LipSample after = has_after ? values[end] : LipSample{};
     for (size_t g = k; g < end; ++g) {
@@ -268,7 +283,8 @@ void limit_speed(std::vector<LipSample>& values, double max_speed, bool pin_star
     return std::clamp(value, lo, hi);  // lo <= 0 <= hi: rest is reachable from both ends
   };
   for (size_t k = 0; k < n; ++k)
-    values[k] = {reachable((forward[k].width + backward[k].width) / 2, k), reachable((forward[k].height + backward[k].height) / 2, k)};
+    values[k] = {reachable((forward[k].width + backward[k].width) / 2, k),
+                 reachable((forward[k].height + backward[k].height) / 2, k)};
 }
 
 // Pulls the height to 0 over the middle half of every bilabial segment whose estimate does not close.
@@ -276,7 +292,9 @@ std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTraje
   std::vector<size_t> enforced;
   const long first = grid_floor(trajectory.start_time);
   const long last = first + static_cast<long>(trajectory.samples.size()) - 1;
-  auto height_at = [&](long k) -> double& { return trajectory.samples[static_cast<size_t>(std::clamp(k, first, last) - first)].height; };
+  auto height_at = [&](long k) -> double& {
+    return trajectory.samples[static_cast<size_t>(std::clamp(k, first, last) - first)].height;
+  };
   for (size_t s = 0; s < timeline.segments.size(); ++s) {
     if (lip_group(timeline, s) != "bilabial") continue;
     const PhoneSegment& segment = timeline.segments[s];
