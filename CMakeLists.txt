@@ -19,6 +19,7 @@ pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
 pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_library(MECAB_LIBRARY mecab REQUIRED)
 find_path(MECAB_INCLUDE_DIR mecab.h REQUIRED)
 # Lip capture: ffmpeg's libraries decode the video and its audio; dlib finds the face and fits the landmarks.
@@ -86,6 +87,7 @@ set_source_files_properties(${CMAKE_SOURCE_DIR}/src/text/japanese.cpp PROPERTIES
   COMPILE_DEFINITIONS VOCALIP_MECAB_SONAME="${VOCALIP_MECAB_SONAME}")
 target_link_libraries(vocalip_lib PUBLIC
   vocalip_headers PkgConfig::SNDFILE PkgConfig::SAMPLERATE ${POCKETSPHINX_LINK_LIBRARIES} ${CMAKE_DL_LIBS})
+target_link_libraries(vocalip_lib PRIVATE Eigen3::Eigen)  # header-only: training's solves
 
 # capture/ and render/: each an object library, linked into a static library (with vocalip_lib, for tests,
 # benches and fuzzers) and into the CLI's plugin of its command.

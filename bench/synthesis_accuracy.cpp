@@ -51,6 +51,8 @@
 #include <vector>
 
 #include "align/aligner.h"
+#include "align/phone_posteriors.h"
+#include "audio/audio.h"
 #include "capture/video_capture.h"
 #include "core/error.h"
 #include "labels/labels.h"
@@ -61,11 +63,12 @@
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
 #include "synthesis_methods.h"
-#include "voice_only_methods.h"
 #include "training/adapt.h"
 #include "training/grid_corpus.h"
+#include "training/lip_regression_training.h"
 #include "training/speaker_normalisation.h"
 #include "training/train.h"
+#include "voice_only_methods.h"
 
 namespace {
 
@@ -229,7 +232,15 @@ std::vector<TrainingUtterance> load_captured_speaker(const std::filesystem::path
 
 // --set NAME=VALUE: one option of "this method" and its ablations, or of
 // training (speaker_balance, max_instances_per_key) or adaptation (target_prior_peaks, base_instances_kept).
-void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, const std::string& assignment) {
+// The lip regression's choices (--set regression_ridge, posterior_scale, regression_reach, regression_step,
+// regression_weight: the share of the regressed lips in the mixed row).
+struct RegressionChoice {
+  double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5;
+  int reach = kRegressionReachFrames, step = kRegressionStepFrames;
+};
+
+void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, RegressionChoice& regression,
+                const std::string& assignment) {
   const size_t equals = assignment.find('=');
   if (equals == std::string::npos) throw Error("--set wants NAME=VALUE, not '" + assignment + "'");
   const std::string name = assignment.substr(0, equals);
@@ -267,6 +278,16 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     training.speaker_balance = value;
   else if (name == "max_instances_per_key")
     training.max_instances_per_key = static_cast<int>(value);
+  else if (name == "regression_ridge")
+    regression.ridge = value;
+  else if (name == "posterior_scale")
+    regression.posterior_scale = value;
+  else if (name == "regression_weight")
+    regression.weight = value;
+  else if (name == "regression_reach")
+    regression.reach = static_cast<int>(value);
+  else if (name == "regression_step")
+    regression.step = static_cast<int>(value);
   else if (name == "target_prior_peaks")
     adaptation.target_prior_peaks = value;
   else if (name == "base_instances_kept")
@@ -299,7 +320,7 @@ int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache, evaluation, adaptation_dir,
                         compare_model;
   std::vector<std::string> settings;
-  bool voice_only = false;
+  bool voice_only = false, live = true;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc)
@@ -316,9 +337,11 @@ int main(int argc, char** argv) {
       evaluation = argv[++i];
     else if (arg == "--voice-only")
       voice_only = true;
+    else if (arg == "--no-live")
+      live = false;
     else {
       std::cerr << "usage: synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE] "
-                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only]\n";
+                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live]]\n";
       return 2;
     }
   }
@@ -334,7 +357,9 @@ int main(int argc, char** argv) {
     ours.fps = kEvaluationFps;
     TrainingOptions training_options;
     AdaptationOptions adaptation_options;
-    for (const std::string& setting : settings) set_option(ours, training_options, adaptation_options, setting);
+    RegressionChoice regression_choice;
+    for (const std::string& setting : settings)
+      set_option(ours, training_options, adaptation_options, regression_choice, setting);
     adaptation_options.training = training_options;
 
     const auto training_ids = grid_utterances(grid, GridSplit::Training);
@@ -464,15 +489,17 @@ int main(int argc, char** argv) {
     std::map<const Timeline*, std::filesystem::path> audio_of;
     std::map<const Timeline*, Timeline> recognised;
     std::map<const UnitModel*, PhoneConfusion> confusion_of;  // a fold's confusions, counted without its left-out speaker
+    std::map<const UnitModel*, LipRegression> regression_of;  // likewise the lip regression
+    std::map<const Timeline*, FramePosteriors> posteriors_of;
     bool same_confusion = false;
     SynthesisOptions as_recognised = ours;
     as_recognised.recognition_samples = 0;
     if (voice_only) {
       std::vector<Timeline> training_recognised;
       for (const TrainingUtterance& u : training)
-        training_recognised.push_back(recognised_timeline(
-            grid / u.speaker / "audio" / (u.id + ".flac"),
-            cache.empty() ? cache : cache / ("recognised_" + u.speaker + "_" + u.id + ".json")));
+        training_recognised.push_back(
+            recognised_timeline(grid / u.speaker / "audio" / (u.id + ".flac"),
+                                cache.empty() ? cache : cache / ("recognised_" + u.speaker + "_" + u.id + ".json")));
       confusion_of[&model] = confusion_without(training, training_recognised, "");
       same_confusion = confusion_of[&model] == default_phone_confusion();
       for (const auto& [speaker, fold_model] : fold_models)
@@ -486,18 +513,58 @@ int main(int argc, char** argv) {
               audio, cache.empty() ? cache : cache / ("recognised_" + u.data.speaker + "_" + u.data.id + ".json"));
         }
       }
+      // The lip regression: each fold's learnt without its left-out speaker, from the training utterances' posteriors
+      // and lips (normalised with the model's speakers, which are the training speakers).
+      PhonePosteriorScorer scorer;
+      std::map<std::string, LipRegressionSums> sums_of;  // training speaker -> their utterances' sums
+      std::optional<LipRegression> layout;
+      for (const TrainingUtterance& u : training) {
+        if (u.timeline.low_confidence) continue;
+        const FramePosteriors p =
+            scorer.score(load_audio(grid / u.speaker / "audio" / (u.id + ".flac")), regression_choice.posterior_scale);
+        if (!layout) layout = lip_regression_layout(p.classes, regression_choice.reach, regression_choice.step);
+        const SpeakerModel* speaker = nullptr;
+        for (const SpeakerModel& s : model.speakers)
+          if (s.name == u.speaker) speaker = &s;
+        sums_of.try_emplace(u.speaker, *layout).first->second.add(u, *speaker, p);
+      }
+      auto regression_without = [&](const std::string& left_out) {
+        LipRegressionSums total(*layout);
+        for (const auto& [speaker, sums] : sums_of)
+          if (speaker != left_out) total += sums;
+        return total.solve(regression_choice.ridge);
+      };
+      regression_of[&model] = regression_without("");
+      for (const auto& [speaker, fold_model] : fold_models) regression_of[fold_model.get()] = regression_without(speaker);
+      for (const auto& [timeline, audio] : audio_of)
+        posteriors_of[timeline] = scorer.score(load_audio(audio), regression_choice.posterior_scale);
+      auto regressed = [&](double weight) {
+        return [&, weight](const Timeline& t, const UnitModel& m) {
+          SynthesisOptions options = ours;
+          options.confusion = &confusion_of.at(&m);
+          options.posteriors = &posteriors_of.at(&t);
+          options.regression = &regression_of.at(&m);
+          options.regression_weight = weight;
+          return from_synthesis(recognised.at(&t), m, options);
+        };
+      };
       // Inserted after "this method", offline first.
-      methods.insert(methods.begin() + 1,
-                     {Method{"voice only, offline (expected lips)",
-                             [&](const Timeline& t, const UnitModel& m) {
-                               SynthesisOptions options = ours;
-                               options.confusion = &confusion_of.at(&m);
-                               return from_synthesis(recognised.at(&t), m, options);
-                             }},
-                      Method{"voice only, offline (phones as recognised)",
-                             [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, as_recognised); }},
-                      Method{"voice only, live (150 ms look-ahead)",
-                             [&](const Timeline& t, const UnitModel& m) { return from_live_stream(audio_of.at(&t), m, ours, 0.15); }}});
+      std::vector<Method> voice = {
+          Method{"voice only, offline (expected lips)",
+                 [&](const Timeline& t, const UnitModel& m) {
+                   SynthesisOptions options = ours;
+                   options.confusion = &confusion_of.at(&m);
+                   return from_synthesis(recognised.at(&t), m, options);
+                 }},
+          Method{"voice only, offline (lip regression)", regressed(1)},
+          Method{"voice only, offline (regression and expected lips mixed)", regressed(regression_choice.weight)},
+          Method{"voice only, offline (phones as recognised)",
+                 [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, as_recognised); }}};
+      if (live)
+        voice.push_back(Method{"voice only, live (150 ms look-ahead)", [&](const Timeline& t, const UnitModel& m) {
+                                 return from_live_stream(audio_of.at(&t), m, ours, 0.15);
+                               }});
+      methods.insert(methods.begin() + 1, voice.begin(), voice.end());
     }
     if (compared)
       methods.insert(methods.begin() + 2,
@@ -510,11 +577,12 @@ int main(int argc, char** argv) {
         training.size(), model.speakers.size(), model.units.size(), serialize_model(model).size(), train_seconds,
         same ? "byte-identical to the embedded default model" : "differs from the embedded default model (retrain it?)");
     if (voice_only)
-      std::printf("voice only: recognised phones (align/phone_recognition.h); expected lips under the recogniser's confusions, "
-                  "counted on each fold's training speakers (all of them: %s data/recognition/en_confusion.tsv)\n",
-                  same_confusion ? "identical to the embedded"
-                                 : !cache.empty() ? "differs from the embedded: the cached timelines are rounded to microseconds or older"
-                                                  : "differs from the embedded; recount it with scripts/train_phone_confusion.sh");
+      std::printf(
+          "voice only: recognised phones (align/phone_recognition.h); expected lips under the recogniser's confusions, "
+          "counted on each fold's training speakers (all of them: %s data/recognition/en_confusion.tsv)\n",
+          same_confusion   ? "identical to the embedded"
+          : !cache.empty() ? "differs from the embedded: the cached timelines are rounded to microseconds or older"
+                           : "differs from the embedded; recount it with scripts/train_phone_confusion.sh");
     std::printf(
         "traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve; pooled rows "
         "z-score each speaker, then pool\n\n");
@@ -531,7 +599,8 @@ int main(int argc, char** argv) {
         // Adapted models are this method's alone; the other methods' rows are those of the unadapted sets.
         const bool adapted = set.pool.find("adapt") != std::string::npos;
         if (adapted && method.name != "this method") continue;
-        if (method.name.rfind("voice only", 0) == 0 && (set.utterances.empty() || !recognised.count(&set.utterances.front().data.timeline)))
+        if (method.name.rfind("voice only", 0) == 0 &&
+            (set.utterances.empty() || !recognised.count(&set.utterances.front().data.timeline)))
           continue;
         auto s = std::make_unique<Scores>();
         try {

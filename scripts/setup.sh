@@ -13,7 +13,7 @@ packages=(
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us pocketsphinx-testdata
   libespeak-ng-dev espeak-ng-data espeak-ng
   libmecab-dev mecab-utils open-jtalk-mecab-naist-jdic open-jtalk
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libeigen3-dev
   hts-voice-nitech-jp-atr503-m001
   sox time python3
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev ffmpeg

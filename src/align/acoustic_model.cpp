@@ -53,9 +53,7 @@ bool normalise(std::array<double, 4>& values) {
   return true;
 }
 
-float cost_of(double probability) {
-  return probability > 0 ? float(-std::log(probability) / kScoreUnitNats) : kImpossible;
-}
+float cost_of(double probability) { return probability > 0 ? float(-std::log(probability) / kScoreUnitNats) : kImpossible; }
 
 }  // namespace
 
@@ -140,8 +138,8 @@ void AcousticModel::start_pocketsphinx(const std::filesystem::path& dir) {
                        cmd_ln_boolean_r(ps.config, "-varnorm"), agc_type_from_str(cmd_ln_str_r(ps.config, "-agc")), 1,
                        cmd_ln_int_r(ps.config, "-ceplen"));
   if (!ps.fcb || fe_get_output_size(ps.fe) != feat_cepsize(ps.fcb))
-    throw Error("cannot set up PocketSphinx's features for the model in " + dir.string() + " (" +
-                last_pocketsphinx_error() + ")");
+    throw Error("cannot set up PocketSphinx's features for the model in " + dir.string() + " (" + last_pocketsphinx_error() +
+                ")");
   if (const char* streams = cmd_ln_str_r(ps.config, "-svspec")) {
     int32** subvectors = parse_subvecs(streams);  // feat_set_subvecs owns them
     if (!subvectors || feat_set_subvecs(ps.fcb, subvectors) < 0)
@@ -255,10 +253,15 @@ int AcousticModel::phone_id(std::string_view name) const {
   return it == phone_ids_.end() ? -1 : it->second;
 }
 
+std::vector<std::string> AcousticModel::phone_names() const {
+  std::vector<std::string> names(phone_ids_.size());
+  for (const auto& [name, id] : phone_ids_) names[size_t(id)] = name;
+  return names;
+}
+
 // The context tree walk of sphinxbase's bin_mdef_phone_id: levels are word position, base, left, right.
 int AcousticModel::find_phone(int base, int left, int right, WordPosition position) const {
-  const std::array<int, 4> path{int(position), base, filler_[left] ? silence_id_ : left,
-                                filler_[right] ? silence_id_ : right};
+  const std::array<int, 4> path{int(position), base, filler_[left] ? silence_id_ : left, filler_[right] ? silence_id_ : right};
   size_t first = 0, count = kWordPositions;
   for (int level = 0; level < 4; ++level) {
     size_t i = first;
@@ -288,8 +291,7 @@ PhoneHmm AcousticModel::hmm_of(int phone) const {
 PhoneHmm AcousticModel::hmm(int base, int left, int right, WordPosition position) const {
   if (filler_[base]) return hmm_of(base);
   int phone = find_phone(base, left, right, position);
-  for (int other = 0; phone < 0 && other < kWordPositions; ++other)
-    phone = find_phone(base, left, right, WordPosition(other));
+  for (int other = 0; phone < 0 && other < kWordPositions; ++other) phone = find_phone(base, left, right, WordPosition(other));
   return hmm_of(phone >= 0 ? phone : base);
 }
 
@@ -354,7 +356,8 @@ void AcousticModel::start_live() {
     }
   }
   cmn_t* cmn = ps.fcb->cmn_struct;
-  if (int(ps.cepstral_mean_prior.size()) != cmn->veclen) throw Error("internal: the acoustic model's -cmninit has the wrong length");
+  if (int(ps.cepstral_mean_prior.size()) != cmn->veclen)
+    throw Error("internal: the acoustic model's -cmninit has the wrong length");
   for (int i = 0; i < cmn->veclen; ++i) {
     cmn->cmn_mean[i] = ps.cepstral_mean_prior[size_t(i)];
     cmn->sum[i] = ps.cepstral_mean_prior[size_t(i)] * kCepstralPriorFrames;

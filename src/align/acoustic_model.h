@@ -59,6 +59,9 @@ class AcousticModel {
   // The HMM of base phone in context; backs off to other word positions, then to the context-independent
   // phone, when the model has no such triphone. Fillers (SIL, noise) have no context.
   PhoneHmm hmm(int base, int left, int right, WordPosition position) const;
+  // The context-independent phones, by id (phone_id's numbering), and each one's own HMM.
+  std::vector<std::string> phone_names() const;
+  PhoneHmm context_independent_hmm(int phone) const { return hmm_of(phone); }
 
   int senone_count() const { return senone_count_; }
   // Senones 0 .. this-1 are those of the context-independent phones (every phone and silence, 3 each).
@@ -82,8 +85,7 @@ class AcousticModel {
   void start_live();
   int feed_live(std::span<const std::int16_t> samples, const std::function<const std::vector<int>&()>& wanted,
                 const std::function<void(const std::int16_t*)>& on_frame);
-  int end_live(const std::function<const std::vector<int>&()>& wanted,
-               const std::function<void(const std::int16_t*)>& on_frame);
+  int end_live(const std::function<const std::vector<int>&()>& wanted, const std::function<void(const std::int16_t*)>& on_frame);
 
   // Seconds from a frame's start to the centre of its analysis window: the time a frame "means".
   double window_centre_offset() const { return window_centre_offset_; }
@@ -128,8 +130,8 @@ class AcousticModel {
   const char* context_tree_ = nullptr;
   int tree_nodes_ = 0;
   const char* phone_records_ = nullptr;
-  const char* senone_sequences_ = nullptr;       // emitting_states_ senones (uint16) per sequence
-  std::vector<int> senone_codebook_;             // per senone: its Gaussian codebook (base phone)
+  const char* senone_sequences_ = nullptr;                             // emitting_states_ senones (uint16) per sequence
+  std::vector<int> senone_codebook_;                                   // per senone: its Gaussian codebook (base phone)
   std::vector<std::array<std::array<float, 4>, 3>> transition_costs_;  // [matrix][from state][to state]
 };
 

@@ -42,6 +42,20 @@ bool at_rest(const Timeline& timeline) {
   });
 }
 
+// The regressed lips (at kLipMotionRate, as the expected ones), weighted against `expected` (empty at weight 1).
+LipTrajectory mixed_with_regression(const LipTrajectory& expected, const SynthesisOptions& options, double duration) {
+  const LipRegression& regression = options.regression ? *options.regression : default_lip_regression();
+  if (regression.classes.empty()) throw Error("this build has no lip regression for lips from the voice alone");
+  LipTrajectory out = regress_lips(*options.posteriors, regression, duration);
+  const double w = options.regression_weight;
+  if (w < 1)
+    for (size_t i = 0; i < out.samples.size(); ++i) {
+      const LipSample e = expected.at(out.time(i));
+      out.samples[i] = {w * out.samples[i].width + (1 - w) * e.width, w * out.samples[i].height + (1 - w) * e.height};
+    }
+  return out;
+}
+
 }  // namespace
 
 SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, const SynthesisOptions& options) {
@@ -65,15 +79,22 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   }
   if (options.recognition_samples < 0) throw Error("internal: recognition_samples must not be negative");
   // The confusions are counted for the English recogniser (a Japanese timeline's phones are Japanese ones).
-  if (timeline.recognised && timeline.language == Language::English && options.recognition_samples > 0)
-    result.motion = expected_lip_motion(timeline, model, options.motion,
-                                        options.confusion ? *options.confusion : default_phone_confusion(),
-                                        options.recognition_samples);
+  const double duration = timeline.segments.back().end;
+  const bool recognised_english = timeline.recognised && timeline.language == Language::English;
+  const bool regressed = recognised_english && options.posteriors;
+  if (regressed && !(options.regression_weight >= 0 && options.regression_weight <= 1))
+    throw Error("internal: regression_weight must be within [0, 1]");
+  if (regressed && options.regression_weight == 1)
+    result.motion.trajectory = {};
+  else if (recognised_english && options.recognition_samples > 0)
+    result.motion =
+        expected_lip_motion(timeline, model, options.motion, options.confusion ? *options.confusion : default_phone_confusion(),
+                            options.recognition_samples);
   else
     result.motion = estimate_lip_motion(timeline, model, options.motion);
-  const double duration = timeline.segments.back().end;
-  BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(timeline, model), result.targets,
-                                   options.fps, duration, options.blend);
+  if (regressed) result.motion.trajectory = mixed_with_regression(result.motion.trajectory, options, duration);
+  BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(timeline, model), result.targets, options.fps,
+                                   duration, options.blend);
   result.weights = std::move(fit.weights);
   result.lip = resample(result.motion.trajectory, options.fps, result.weights.frames());
   result.reproduction = reproduce_lips(result.weights, result.targets);

@@ -4,10 +4,12 @@
 // model.
 #include <vector>
 
+#include "core/frame_posteriors.h"
 #include "core/timeline.h"
 #include "model/unit_model.h"
 #include "synth/blend_weights.h"
 #include "synth/lip_motion.h"
+#include "synth/lip_regression.h"
 #include "synth/lip_trajectory.h"
 #include "synth/phone_confusion.h"
 #include "synth/weight_track.h"
@@ -29,6 +31,13 @@ struct SynthesisOptions {
   // for the embedded English table (default_phone_confusion()); phones it has no row for are kept as they are.
   int recognition_samples = 64;
   const PhoneConfusion* confusion = nullptr;
+  // The recording's frame-level phone posteriors (align/phone_posteriors.h), for a recognised English timeline: its
+  // lip motion is then regressed from them (synth/lip_regression.h; regression: null for the embedded English one),
+  // mixed with the expected lips above: regression_weight of the regressed, the rest of the expected (which are
+  // not computed at weight 1). The blend weights are fitted on the recognised timeline either way.
+  const FramePosteriors* posteriors = nullptr;
+  const LipRegression* regression = nullptr;
+  double regression_weight = 1;
 };
 
 struct SynthesisResult {

@@ -1,0 +1,174 @@
+#include "synth/lip_regression.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+
+#include "core/embedded_data.h"
+#include "core/error.h"
+#include "core/tsv.h"
+#include "synth/lip_motion.h"
+
+namespace vocalip {
+namespace {
+
+// Prefix sums of each of the layout's classes over the frames, the frames padded at both ends by repeating the
+// first and last, far enough for every tap: a tap's mean is then one difference of two rows.
+struct TapSums {
+  long pad = 0;
+  size_t classes = 0;
+  std::vector<double> prefix;  // (padded frames + 1) x classes
+};
+
+TapSums tap_sums(const FramePosteriors& posteriors, const LipRegression& layout) {
+  std::vector<size_t> column;
+  for (const std::string& name : layout.classes) {
+    auto it = std::find(posteriors.classes.begin(), posteriors.classes.end(), name);
+    if (it == posteriors.classes.end())
+      throw Error("the phone posteriors have no class '" + name + "' that the lip regression needs");
+    column.push_back(size_t(it - posteriors.classes.begin()));
+  }
+  TapSums sums;
+  sums.classes = layout.classes.size();
+  int reach = 0;
+  for (int tap : layout.taps) reach = std::max(reach, std::abs(tap));
+  sums.pad = reach + layout.tap_frames;
+  const long frames = long(posteriors.frames()), padded = frames + 2 * sums.pad;
+  sums.prefix.assign(size_t(padded + 1) * sums.classes, 0.0);
+  for (long q = 0; q < padded; ++q) {
+    const float* row = posteriors.frame(size_t(std::clamp(q - sums.pad, 0L, frames - 1)));
+    for (size_t c = 0; c < sums.classes; ++c)
+      sums.prefix[size_t(q + 1) * sums.classes + c] = sums.prefix[size_t(q) * sums.classes + c] + row[column[c]];
+  }
+  return sums;
+}
+
+void features_at(const TapSums& sums, const LipRegression& layout, long frame, double* out) {
+  *out++ = 1;
+  const long half = layout.tap_frames / 2;
+  for (int tap : layout.taps) {
+    const long begin = frame + tap - half + sums.pad, end = begin + layout.tap_frames;
+    const double* low = &sums.prefix[size_t(begin) * sums.classes];
+    const double* high = &sums.prefix[size_t(end) * sums.classes];
+    for (size_t c = 0; c < sums.classes; ++c) *out++ = (high[c] - low[c]) / layout.tap_frames;
+  }
+}
+
+std::vector<double> numbers(const TsvRow& row, std::string_view source) {
+  std::vector<double> out;
+  for (size_t i = 1; i < row.fields.size(); ++i) {
+    const std::string& field = row.fields[i];
+    double value = 0;
+    auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
+    if (error != std::errc() || end != field.data() + field.size() || !std::isfinite(value))
+      throw Error(std::string(source) + " line " + std::to_string(row.line) + ": '" + field + "' is not a number");
+    out.push_back(value);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> regression_features(const FramePosteriors& posteriors, const LipRegression& layout) {
+  const TapSums sums = tap_sums(posteriors, layout);
+  const size_t width = layout.features();
+  std::vector<double> out(posteriors.frames() * width);
+  for (size_t f = 0; f < posteriors.frames(); ++f) features_at(sums, layout, long(f), &out[f * width]);
+  return out;
+}
+
+LipTrajectory regress_lips(const FramePosteriors& posteriors, const LipRegression& regression, double duration) {
+  LipTrajectory out{0, kLipMotionRate, std::vector<LipSample>(static_cast<size_t>(duration * kLipMotionRate) + 1)};
+  if (posteriors.frames() == 0) return out;
+  const TapSums sums = tap_sums(posteriors, regression);
+  std::vector<double> x(regression.features());
+  const long last = long(posteriors.frames()) - 1;
+  for (size_t i = 0; i < out.samples.size(); ++i) {
+    const long frame = std::clamp(std::lround((out.time(i) - posteriors.first_frame_time) / posteriors.frame_seconds), 0L, last);
+    features_at(sums, regression, frame, x.data());
+    double value[2] = {0, 0};
+    for (int k = 0; k < 2; ++k)
+      for (size_t j = 0; j < x.size(); ++j) value[k] += regression.coefficients[size_t(k)][j] * x[j];
+    out.samples[i] = {value[0], value[1]};
+  }
+  return out;
+}
+
+LipRegression parse_lip_regression(std::string_view tsv, std::string_view source) {
+  LipRegression r;
+  std::set<std::string> seen;
+  int last_line = 0;
+  for (const TsvRow& row : parse_tsv(tsv)) {
+    auto fail = [&](const std::string& what) {
+      throw Error(std::string(source) + " line " + std::to_string(row.line) + ": " + what);
+    };
+    last_line = row.line;
+    const std::string& key = row.fields.front();
+    if (!seen.insert(key).second) fail("'" + key + "' is given twice");
+    if (key == "classes") {
+      r.classes.assign(row.fields.begin() + 1, row.fields.end());
+      if (r.classes.empty() || std::set<std::string>(r.classes.begin(), r.classes.end()).size() != r.classes.size())
+        fail("classes must be named, each once");
+    } else if (key == "taps" || key == "tap_frames") {
+      std::vector<double> values = numbers(row, source);
+      for (double v : values)
+        if (v != std::floor(v) || std::abs(v) > 1000) fail(key + " must be whole numbers of frames, at most 1000");
+      if (key == "taps") {
+        if (values.empty()) fail("no taps");
+        r.taps.assign(values.begin(), values.end());
+      } else {
+        if (values.size() != 1 || values[0] < 1) fail("tap_frames must be one number of at least 1");
+        r.tap_frames = int(values[0]);
+      }
+    } else if (key == "width" || key == "height") {
+      r.coefficients[key == "width" ? 0 : 1] = numbers(row, source);
+    } else {
+      fail("unknown row '" + key + "' (expected classes, taps, tap_frames, width, height)");
+    }
+  }
+  for (const char* key : {"classes", "taps", "tap_frames", "width", "height"})
+    if (!seen.count(key)) throw Error(std::string(source) + ": no '" + key + "' row");
+  for (const auto& c : r.coefficients)
+    if (c.size() != r.features())
+      throw Error(std::string(source) + " line " + std::to_string(last_line) + ": width and height need " +
+                  std::to_string(r.features()) + " coefficients each (1 + taps x classes)");
+  return r;
+}
+
+std::string lip_regression_tsv(const LipRegression& r, std::string_view comment) {
+  std::string out;
+  size_t from = 0;
+  while (from <= comment.size() && !comment.empty()) {
+    const size_t to = std::min(comment.find('\n', from), comment.size());
+    out += "# " + std::string(comment.substr(from, to - from)) + "\n";
+    from = to + 1;
+  }
+  out += "classes";
+  for (const std::string& c : r.classes) out += "\t" + c;
+  out += "\ntaps";
+  for (int t : r.taps) out += "\t" + std::to_string(t);
+  out += "\ntap_frames\t" + std::to_string(r.tap_frames) + "\n";
+  for (int k = 0; k < 2; ++k) {
+    out += k == 0 ? "width" : "height";
+    for (double v : r.coefficients[size_t(k)]) {
+      char number[32];
+      std::snprintf(number, sizeof number, "%.6g", v);
+      out += std::string("\t") + number;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+const LipRegression& default_lip_regression() {
+  static const LipRegression regression = [] {
+    auto text = embedded_file("recognition/en_lip_regression.tsv");
+    return text ? parse_lip_regression(*text, "recognition/en_lip_regression.tsv") : LipRegression{};
+  }();
+  return regression;
+}
+
+}  // namespace vocalip
