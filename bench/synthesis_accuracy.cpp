@@ -278,6 +278,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     training.speaker_balance = value;
   else if (name == "max_instances_per_key")
     training.max_instances_per_key = static_cast<int>(value);
+  else if (name == "regressed_closure_threshold")
+    o.regressed_closure_threshold = value;
   else if (name == "regression_ridge")
     regression.ridge = value;
   else if (name == "posterior_scale")

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Makes one of the repository's files derived from the GRID corpus (../shared/data/grid, or $VOCALIP_GRID_DIR)
 # with one of tools/, or with --check makes it into a temporary file and compares the bytes with the committed one.
-# Run through scripts/train_default_model.sh and scripts/train_phone_confusion.sh.
+# Run through scripts/train_default_model.sh, scripts/train_phone_confusion.sh and scripts/train_lip_regression.sh.
 #
 #   scripts/grid_derived.sh TOOL FILE [--check]      FILE relative to the repository
 #

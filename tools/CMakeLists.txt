@@ -11,3 +11,7 @@ target_compile_options(make_vrm_head PRIVATE -Wall -Wextra)
 add_executable(train_phone_confusion train_phone_confusion.cpp)
 target_link_libraries(train_phone_confusion PRIVATE vocalip_lib)
 target_compile_options(train_phone_confusion PRIVATE -Wall -Wextra)
+
+add_executable(train_lip_regression train_lip_regression.cpp)
+target_link_libraries(train_lip_regression PRIVATE vocalip_lib)
+target_compile_options(train_lip_regression PRIVATE -Wall -Wextra)

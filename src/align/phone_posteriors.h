@@ -1,7 +1,7 @@
 #pragma once
 // Frame-level phone posteriors of a recording, from vocalip's own senone scorer of the pocketsphinx-en-us model:
-// per 10 ms frame, the softmax over the context-independent phones of each phone's best state log-likelihood, scaled
-// by kPosteriorScale. No search and no language model: evidence that does not commit to one phone sequence, for
+// per 10 ms frame, the softmax over the context-independent phones of each phone's best state log-likelihood (times
+// a scale, 1 by default). No search and no language model: evidence that does not commit to one phone sequence, for
 // the lips from the voice alone (synth/lip_regression.h). Each stretch of at most kPosteriorStretchSeconds is
 // scored with its own cepstral mean, as the model was trained on utterances.
 #include <memory>
@@ -12,10 +12,11 @@
 
 namespace vocalip {
 
-// The acoustic log-likelihoods are sums over frames of correlated features: taken as they are, one phone has
-// nearly all the mass on every frame. Scaled down, the runners-up keep some (chosen on the GRID validation
-// folds, bench/synthesis_accuracy --voice-only).
-inline constexpr double kPosteriorScale = 0.1;
+// The log-likelihoods as they are: one phone has most of the mass on most frames, and the regression's taps, means
+// over 50 ms, make them soft. Flatter posteriors did worse on the GRID validation folds (bench/synthesis_accuracy
+// --voice-only, regressed height r with ridge 1e-4: 0.684 at 1, 0.667 at 3, 0.661 at 0.1; with 1e-3: 0.681 at 1, 0.673
+// at 0.3, 0.529 at 0.1).
+inline constexpr double kPosteriorScale = 1;
 inline constexpr double kPosteriorStretchSeconds = 30;
 
 class PhonePosteriorScorer {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "core/error.h"
@@ -48,8 +49,7 @@ class Fnv1a {
 };
 
 std::string line_text(const BatchLine& line) {
-  return line.text_file.empty() ? line.text
-                                : limits::read_limited_file(line.text_file, limits::kTranscriptBytes, "text file");
+  return line.text_file.empty() ? line.text : limits::read_limited_file(line.text_file, limits::kTranscriptBytes, "text file");
 }
 
 }  // namespace
@@ -68,9 +68,12 @@ const JapaneseFrontEnd& BatchResources::japanese() const {
 }
 
 namespace {
-Animation animation_of(Timeline timeline, double duration, const BatchResources& resources) {
+// posteriors: of recognised English (synth/lip_regression.h), else null.
+Animation animation_of(Timeline timeline, double duration, const BatchResources& resources,
+                       const FramePosteriors* posteriors = nullptr) {
   SynthesisOptions synthesis;
   synthesis.fps = resources.fps();
+  synthesis.posteriors = posteriors;
   SynthesisResult result = synthesize(timeline, resources.model(), synthesis);
   return {std::move(timeline), std::move(result.weights), std::move(result.lip), duration};
 }
@@ -106,8 +109,12 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
     Audio audio = load_audio(line.audio);
     duration = audio.duration();
     // Without text there is no script to tell the language by: auto recognises English phones.
-    timeline = recognise_phones(audio, {}, {}, choose_language(line.lang, ""));
-    return export_bytes(animation_of(std::move(timeline), duration, resources), format, export_options);
+    const Language language = choose_language(line.lang, "");
+    timeline = recognise_phones(audio, {}, {}, language);
+    std::optional<FramePosteriors> posteriors;
+    if (language == Language::English) posteriors = PhonePosteriorScorer().score(audio);
+    return export_bytes(animation_of(std::move(timeline), duration, resources, posteriors ? &*posteriors : nullptr), format,
+                        export_options);
   }
   Language language = choose_language(line.lang, text);
   Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);

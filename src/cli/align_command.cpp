@@ -17,7 +17,7 @@ struct AlignOptions {
 int run_align(const AlignOptions& options) {
   // Refuse a bad output name before any work is done.
   if (options.output != "-") label_format_for(options.output);
-  Timeline timeline = read_utterance(options.input).timeline;
+  Timeline timeline = read_utterance(options.input, std::nullopt, false).timeline;
   if (options.output == "-")
     std::cout << format_labels(timeline, LabelFormat::Json);
   else
@@ -29,7 +29,8 @@ int run_align(const AlignOptions& options) {
 
 Run add_align_command(CLI::App& app) {
   auto options = std::make_shared<AlignOptions>();
-  CLI::App* command = app.add_subcommand("align", "Align the phones of a transcript to a recording (or time them from text alone)");
+  CLI::App* command =
+      app.add_subcommand("align", "Align the phones of a transcript to a recording (or time them from text alone)");
   add_utterance_options(*command, options->input, false);
   command->add_option("-o,--output", options->output, "Output: .lab, .TextGrid or .json by extension; - for JSON on stdout")
       ->required();

@@ -3,15 +3,15 @@
 // (which returns -1 when its command was not the one given). main.cpp turns every vocalip::Error into one
 // line on stderr and a non-zero exit code.
 #include <CLI/CLI.hpp>
-
 #include <functional>
+#include <optional>
 #include <string>
 
-#include <optional>
-
 #include "audio/audio.h"
+#include "core/frame_posteriors.h"
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "synth/synthesize.h"
 #include "text/transcript.h"
 
 namespace vocalip::cli {
@@ -45,12 +45,17 @@ void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_l
 struct Utterance {
   Timeline timeline;
   double duration = 0;  // seconds: the audio's length, else the timeline's end
+  // English recognised from the voice alone: the phone posteriors that synthesis regresses the lips from.
+  std::optional<FramePosteriors> posteriors;
+  // The synthesis options of the utterance: posteriors, if any, and fps.
+  SynthesisOptions synthesis(double fps) const;
 };
 
 // The phone timeline of the utterance: read from --labels, aligned to the audio, or timed from the text alone.
 // Shows progress on stderr for long audio and warns when the audio matches the text poorly (unless quiet).
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
-Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt);
+// for_synthesis: whether to score phone posteriors for recognised English (align needs the timeline alone).
+Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt, bool for_synthesis = true);
 
 // --lang's help: what it means with a transcript and without one.
 inline constexpr const char* kLanguageHelp =

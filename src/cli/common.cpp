@@ -2,11 +2,11 @@
 
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "align/aligner.h"
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
@@ -102,7 +102,14 @@ void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_l
       ->check(CLI::IsMember({"json"}));
 }
 
-Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio) {
+SynthesisOptions Utterance::synthesis(double fps) const {
+  SynthesisOptions options;
+  options.fps = fps;
+  if (posteriors) options.posteriors = &*posteriors;
+  return options;
+}
+
+Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio, bool for_synthesis) {
   if (!audio && !input.audio.empty()) audio = load_audio(input.audio);
   Utterance utterance;
   if (!input.labels.empty()) {
@@ -123,6 +130,7 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
     utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
+    if (for_synthesis && language == Language::English) utterance.posteriors = PhonePosteriorScorer().score(*audio);
     return utterance;
   }
   std::string text = utterance_text(input);

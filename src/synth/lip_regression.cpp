@@ -10,6 +10,7 @@
 #include "core/embedded_data.h"
 #include "core/error.h"
 #include "core/tsv.h"
+#include "phones/phone_set.h"
 #include "synth/lip_motion.h"
 
 namespace vocalip {
@@ -80,19 +81,57 @@ std::vector<double> regression_features(const FramePosteriors& posteriors, const
   return out;
 }
 
-LipTrajectory regress_lips(const FramePosteriors& posteriors, const LipRegression& regression, double duration) {
-  LipTrajectory out{0, kLipMotionRate, std::vector<LipSample>(static_cast<size_t>(duration * kLipMotionRate) + 1)};
+RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegression& regression, double duration) {
+  RegressedLips out;
+  out.lips = {0, kLipMotionRate, std::vector<LipSample>(static_cast<size_t>(duration * kLipMotionRate) + 1)};
+  out.closed.assign(out.lips.samples.size(), 0.0);
   if (posteriors.frames() == 0) return out;
   const TapSums sums = tap_sums(posteriors, regression);
   std::vector<double> x(regression.features());
   const long last = long(posteriors.frames()) - 1;
-  for (size_t i = 0; i < out.samples.size(); ++i) {
-    const long frame = std::clamp(std::lround((out.time(i) - posteriors.first_frame_time) / posteriors.frame_seconds), 0L, last);
+  for (size_t i = 0; i < out.lips.samples.size(); ++i) {
+    const long frame =
+        std::clamp(std::lround((out.lips.time(i) - posteriors.first_frame_time) / posteriors.frame_seconds), 0L, last);
     features_at(sums, regression, frame, x.data());
-    double value[2] = {0, 0};
-    for (int k = 0; k < 2; ++k)
+    double value[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
       for (size_t j = 0; j < x.size(); ++j) value[k] += regression.coefficients[size_t(k)][j] * x[j];
-    out.samples[i] = {value[0], value[1]};
+    out.lips.samples[i] = {value[0], value[1]};
+    out.closed[i] = value[2];
+  }
+  return out;
+}
+
+Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed, double threshold) {
+  std::vector<double> bilabials;  // centres of the timeline's own and of the added ones
+  for (size_t i = 0; i < timeline.segments.size(); ++i)
+    if (lip_group(timeline, i) == "bilabial") bilabials.push_back((timeline.segments[i].start + timeline.segments[i].end) / 2);
+  const std::vector<double>& closed = regressed.closed;
+  const long reach = std::lround(kRegressedClosureSpacingSeconds / 2 * regressed.lips.sample_rate);
+  Timeline out = timeline;
+  for (long i = 0; i < long(closed.size()); ++i) {
+    if (closed[size_t(i)] < threshold) continue;
+    bool peak = true;
+    for (long j = std::max(0L, i - reach); peak && j <= std::min(long(closed.size()) - 1, i + reach); ++j)
+      peak = closed[size_t(j)] < closed[size_t(i)] || (closed[size_t(j)] == closed[size_t(i)] && j >= i);
+    const double t = regressed.lips.time(size_t(i));
+    if (!peak || std::any_of(bilabials.begin(), bilabials.end(),
+                             [&](double b) { return std::abs(b - t) < kRegressedClosureSpacingSeconds; }))
+      continue;
+    const double begin = std::max(out.segments.front().start, t - kRegressedClosureSeconds / 2),
+                 end = std::min(out.segments.back().end, t + kRegressedClosureSeconds / 2);
+    std::vector<PhoneSegment> cut;
+    for (const PhoneSegment& s : out.segments) {
+      if (s.end <= begin || s.start >= end) {
+        cut.push_back(s);
+        continue;
+      }
+      if (s.start < begin) cut.push_back({s.start, begin, s.phone, s.word});
+      if (cut.empty() || cut.back().phone != "M" || cut.back().end != end) cut.push_back({begin, end, "M", ""});
+      if (s.end > end) cut.push_back({end, s.end, s.phone, s.word});
+    }
+    out.segments = std::move(cut);
+    bilabials.push_back(t);
   }
   return out;
 }
@@ -123,17 +162,17 @@ LipRegression parse_lip_regression(std::string_view tsv, std::string_view source
         if (values.size() != 1 || values[0] < 1) fail("tap_frames must be one number of at least 1");
         r.tap_frames = int(values[0]);
       }
-    } else if (key == "width" || key == "height") {
-      r.coefficients[key == "width" ? 0 : 1] = numbers(row, source);
+    } else if (key == "width" || key == "height" || key == "closed") {
+      r.coefficients[key == "width" ? 0 : key == "height" ? 1 : 2] = numbers(row, source);
     } else {
-      fail("unknown row '" + key + "' (expected classes, taps, tap_frames, width, height)");
+      fail("unknown row '" + key + "' (expected classes, taps, tap_frames, width, height, closed)");
     }
   }
-  for (const char* key : {"classes", "taps", "tap_frames", "width", "height"})
+  for (const char* key : {"classes", "taps", "tap_frames", "width", "height", "closed"})
     if (!seen.count(key)) throw Error(std::string(source) + ": no '" + key + "' row");
   for (const auto& c : r.coefficients)
     if (c.size() != r.features())
-      throw Error(std::string(source) + " line " + std::to_string(last_line) + ": width and height need " +
+      throw Error(std::string(source) + " line " + std::to_string(last_line) + ": width, height and closed need " +
                   std::to_string(r.features()) + " coefficients each (1 + taps x classes)");
   return r;
 }
@@ -151,8 +190,8 @@ std::string lip_regression_tsv(const LipRegression& r, std::string_view comment)
   out += "\ntaps";
   for (int t : r.taps) out += "\t" + std::to_string(t);
   out += "\ntap_frames\t" + std::to_string(r.tap_frames) + "\n";
-  for (int k = 0; k < 2; ++k) {
-    out += k == 0 ? "width" : "height";
+  for (int k = 0; k < 3; ++k) {
+    out += k == 0 ? "width" : k == 1 ? "height" : "closed";
     for (double v : r.coefficients[size_t(k)]) {
       char number[32];
       std::snprintf(number, sizeof number, "%.6g", v);

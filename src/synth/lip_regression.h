@@ -7,12 +7,17 @@
 //
 // Features of frame f: for each tap offset o, the mean of each class's posterior over the tap_frames frames centred
 // on f + o (frames beyond the recording repeat its first or last one); a bias term first.
+//
+// A third output, "closed", regresses whether the lips are shut for a p/b/m there (1 in the force-aligned bilabials
+// of the training speech, 0 elsewhere): the recogniser finds bilabials poorly, and a rig's mouth closes only where
+// the blend fit is told of one (synth/blend_weights.h), so each clear peak of it becomes a bilabial for the fit.
 #include <array>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/frame_posteriors.h"
+#include "core/timeline.h"
 #include "synth/lip_trajectory.h"
 
 namespace vocalip {
@@ -21,8 +26,8 @@ struct LipRegression {
   std::vector<std::string> classes;  // the posteriors' classes, in feature order
   std::vector<int> taps;             // frame offsets of the window's taps
   int tap_frames = 5;
-  // [0] width, [1] height: the bias, then one coefficient per tap and class (tap-major).
-  std::array<std::vector<double>, 2> coefficients;
+  // [0] width, [1] height, [2] closed: the bias, then one coefficient per tap and class (tap-major).
+  std::array<std::vector<double>, 3> coefficients;
   size_t features() const { return 1 + taps.size() * classes.size(); }
   bool operator==(const LipRegression&) const = default;
 };
@@ -31,12 +36,30 @@ struct LipRegression {
 // order); throws Error naming the first one missing.
 std::vector<double> regression_features(const FramePosteriors& posteriors, const LipRegression& layout);
 
+struct RegressedLips {
+  LipTrajectory lips;
+  std::vector<double> closed;  // at the same samples
+};
+
 // The regressed lips at kLipMotionRate from 0 to duration (the frame nearest each sample's time). No frames: the
 // mouth at rest. Throws Error as regression_features does.
-LipTrajectory regress_lips(const FramePosteriors& posteriors, const LipRegression& regression, double duration);
+RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegression& regression, double duration);
+
+// Closures found by the regression: how high a peak of "closed" must be, how far apart two must be, and how long the
+// bilabial segment made of one is. The threshold was chosen on the GRID validation folds (bench/synthesis_accuracy
+// --voice-only, a rig's mouth shut at the transcript's p/b/m, per speaker; pooled shown height r): none 38-83 %,
+// 0.649; 0.5 62-98 %, 0.648; 0.4 69-100 %, 0.646; 0.3 81-100 %, 0.643.
+inline constexpr double kRegressedClosureThreshold = 0.3;
+inline constexpr double kRegressedClosureSpacingSeconds = 0.1;
+inline constexpr double kRegressedClosureSeconds = 0.06;
+
+// The timeline with a bilabial ("M", cut out of the segments it overlaps) centred on every peak of regressed.closed
+// above threshold that is no closer than kRegressedClosureSpacingSeconds to a bilabial of the timeline already.
+Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed,
+                                 double threshold = kRegressedClosureThreshold);
 
 // The file format (data/recognition/en_lip_regression.tsv): rows "classes NAME...", "taps OFFSET...",
-// "tap_frames N", "width BIAS COEFFICIENT...", "height ..."; '#' comments. Throws Error naming source and line.
+// "tap_frames N", "width BIAS COEFFICIENT...", "height ...", "closed ..."; '#' comments. Throws Error naming source and line.
 LipRegression parse_lip_regression(std::string_view tsv, std::string_view source);
 std::string lip_regression_tsv(const LipRegression& regression, std::string_view comment);
 

@@ -43,15 +43,16 @@ bool at_rest(const Timeline& timeline) {
 }
 
 // The regressed lips (at kLipMotionRate, as the expected ones), weighted against `expected` (empty at weight 1).
-LipTrajectory mixed_with_regression(const LipTrajectory& expected, const SynthesisOptions& options, double duration) {
+RegressedLips mixed_with_regression(const LipTrajectory& expected, const SynthesisOptions& options, double duration) {
   const LipRegression& regression = options.regression ? *options.regression : default_lip_regression();
   if (regression.classes.empty()) throw Error("this build has no lip regression for lips from the voice alone");
-  LipTrajectory out = regress_lips(*options.posteriors, regression, duration);
+  RegressedLips out = regress_lips(*options.posteriors, regression, duration);
   const double w = options.regression_weight;
+  std::vector<LipSample>& lips = out.lips.samples;
   if (w < 1)
-    for (size_t i = 0; i < out.samples.size(); ++i) {
-      const LipSample e = expected.at(out.time(i));
-      out.samples[i] = {w * out.samples[i].width + (1 - w) * e.width, w * out.samples[i].height + (1 - w) * e.height};
+    for (size_t i = 0; i < lips.size(); ++i) {
+      const LipSample e = expected.at(out.lips.time(i));
+      lips[i] = {w * lips[i].width + (1 - w) * e.width, w * lips[i].height + (1 - w) * e.height};
     }
   return out;
 }
@@ -92,9 +93,15 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
                             options.recognition_samples);
   else
     result.motion = estimate_lip_motion(timeline, model, options.motion);
-  if (regressed) result.motion.trajectory = mixed_with_regression(result.motion.trajectory, options, duration);
-  BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(timeline, model), result.targets, options.fps,
-                                   duration, options.blend);
+  // With the regression, the blend fit closes the mouth at its closures too.
+  Timeline blend_timeline;
+  if (regressed) {
+    RegressedLips regressed_lips = mixed_with_regression(result.motion.trajectory, options, duration);
+    blend_timeline = with_regressed_closures(timeline, regressed_lips, options.regressed_closure_threshold);
+    result.motion.trajectory = std::move(regressed_lips.lips);
+  }
+  BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(regressed ? blend_timeline : timeline, model),
+                                   result.targets, options.fps, duration, options.blend);
   result.weights = std::move(fit.weights);
   result.lip = resample(result.motion.trajectory, options.fps, result.weights.frames());
   result.reproduction = reproduce_lips(result.weights, result.targets);

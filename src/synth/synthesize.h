@@ -34,10 +34,13 @@ struct SynthesisOptions {
   // The recording's frame-level phone posteriors (align/phone_posteriors.h), for a recognised English timeline: its
   // lip motion is then regressed from them (synth/lip_regression.h; regression: null for the embedded English one),
   // mixed with the expected lips above: regression_weight of the regressed, the rest of the expected (which are
-  // not computed at weight 1). The blend weights are fitted on the recognised timeline either way.
+  // not computed at weight 1). The blend weights are fitted on the recognised timeline either way, with the
+  // regression's closures added.
   const FramePosteriors* posteriors = nullptr;
   const LipRegression* regression = nullptr;
   double regression_weight = 1;
+  // Peaks of the regression's "closed" above this become bilabials for the blend fit (synth/lip_regression.h).
+  double regressed_closure_threshold = kRegressedClosureThreshold;
 };
 
 struct SynthesisResult {

@@ -19,7 +19,8 @@ inline constexpr double kRegressionSpeechMarginSeconds = 0.1;
 // is covered without gaps); the ridge. Chosen on the GRID validation folds (bench/synthesis_accuracy --voice-only).
 inline constexpr int kRegressionReachFrames = 25;
 inline constexpr int kRegressionStepFrames = 5;
-inline constexpr double kRegressionRidge = 1e-3;
+// (ridge: height r 0.684 at 1e-4, 0.683 at 1e-5, 0.681 at 1e-3 with posterior scale 1; at scale 0.1 1e-3 gave 0.529.)
+inline constexpr double kRegressionRidge = 1e-4;
 
 LipRegression lip_regression_layout(std::vector<std::string> classes, int reach = kRegressionReachFrames,
                                     int step = kRegressionStepFrames);
@@ -29,7 +30,8 @@ class LipRegressionSums {
   explicit LipRegressionSums(LipRegression layout);  // classes, taps, tap_frames; coefficients ignored
 
   // Adds each validly tracked lip frame of the utterance, normalised with its speaker's model, as a target for the
-  // posteriors' frame nearest its time. The utterance's timeline says where its speech is.
+  // posteriors' frame nearest its time. The utterance's (forced-aligned) timeline says where its speech is, and where
+  // its bilabials are: the "closed" target.
   void add(const TrainingUtterance& utterance, const SpeakerModel& speaker, const FramePosteriors& posteriors);
   LipRegressionSums& operator+=(const LipRegressionSums& other);
 
@@ -41,7 +43,7 @@ class LipRegressionSums {
  private:
   LipRegression layout_;
   double count_ = 0;
-  std::vector<double> gram_, cross_;  // X'X (lower triangle) and X'Y, features^2 and features x 2, column-major
+  std::vector<double> gram_, cross_;  // X'X (lower triangle) and X'Y, features^2 and features x 3, column-major
 };
 
 }  // namespace vocalip

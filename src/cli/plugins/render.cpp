@@ -53,9 +53,7 @@ int run_render(const RenderOptions& options) {
   const UnitModel& model = chosen_model.get();
 
   Utterance utterance = read_utterance(options.input);
-  SynthesisOptions synthesis;
-  synthesis.fps = options.fps;
-  SynthesisResult result = synthesize(utterance.timeline, model, synthesis);
+  SynthesisResult result = synthesize(utterance.timeline, model, utterance.synthesis(options.fps));
   PreviewContent content{utterance.timeline, std::move(result.weights), std::move(result.reproduction), utterance.duration,
                          largest_target_height(result.targets)};
 

@@ -100,9 +100,7 @@ Served synthesised_animation(const ViewOptions& options) {
                 std::to_string(int(kMaxFps)));
   const ChosenModel chosen_model(options.model);
   Utterance utterance = read_utterance(options.input);
-  SynthesisOptions synthesis;
-  synthesis.fps = options.fps;
-  SynthesisResult result = synthesize(utterance.timeline, chosen_model.get(), synthesis);
+  SynthesisResult result = synthesize(utterance.timeline, chosen_model.get(), utterance.synthesis(options.fps));
   Animation animation{utterance.timeline, std::move(result.weights), std::move(result.lip), utterance.duration};
   return {"/animation.json", "application/json", export_bytes(animation, ExportFormat::Json)};
 }
