@@ -3,7 +3,12 @@
 // Prints one table; every row comes from this one run.
 //
 //   synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE]
-//                      [--grid-adapt DIR] [--grid-eval DIR]
+//                      [--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live]]
+//
+// --voice-only adds the validation sets' lips from their audio alone: offline by the lip regression on phone
+// posteriors (as `vocalip animate AUDIO`; each fold's regression learnt without its left-out speaker), by the expected
+// lips under the recogniser's confusions (the method before), the mean of the two, the phones as recognised, and live
+// (`vocalip stream` without text; --no-live leaves it out: it takes some ten minutes).
 //
 // Validation holds whole speakers out (training/grid_corpus.h): each speaker but s1 is left out in turn and validated
 // by a model trained on the rest (s1's training sentences and the other small speakers); s1's held-out sentences are
@@ -518,23 +523,11 @@ int main(int argc, char** argv) {
       // The lip regression: each fold's learnt without its left-out speaker, from the training utterances' posteriors
       // and lips (normalised with the model's speakers, which are the training speakers).
       PhonePosteriorScorer scorer;
-      std::map<std::string, LipRegressionSums> sums_of;  // training speaker -> their utterances' sums
-      std::optional<LipRegression> layout;
-      for (const TrainingUtterance& u : training) {
-        if (u.timeline.low_confidence) continue;
-        const FramePosteriors p =
-            scorer.score(load_audio(grid / u.speaker / "audio" / (u.id + ".flac")), regression_choice.posterior_scale);
-        if (!layout) layout = lip_regression_layout(p.classes, regression_choice.reach, regression_choice.step);
-        const SpeakerModel* speaker = nullptr;
-        for (const SpeakerModel& s : model.speakers)
-          if (s.name == u.speaker) speaker = &s;
-        sums_of.try_emplace(u.speaker, *layout).first->second.add(u, *speaker, p);
-      }
+      const std::map<std::string, LipRegressionSums> sums_of =
+          lip_regression_sums(grid, training, model.speakers, scorer, regression_choice.posterior_scale, regression_choice.reach,
+                              regression_choice.step);
       auto regression_without = [&](const std::string& left_out) {
-        LipRegressionSums total(*layout);
-        for (const auto& [speaker, sums] : sums_of)
-          if (speaker != left_out) total += sums;
-        return total.solve(regression_choice.ridge);
+        return lip_regression_without(sums_of, left_out, regression_choice.ridge);
       };
       regression_of[&model] = regression_without("");
       for (const auto& [speaker, fold_model] : fold_models) regression_of[fold_model.get()] = regression_without(speaker);
@@ -580,7 +573,8 @@ int main(int argc, char** argv) {
         same ? "byte-identical to the embedded default model" : "differs from the embedded default model (retrain it?)");
     if (voice_only)
       std::printf(
-          "voice only: recognised phones (align/phone_recognition.h); expected lips under the recogniser's confusions, "
+          "voice only: recognised phones (align/phone_recognition.h); the lip regression on phone posteriors learnt on each "
+          "fold's training speakers (synth/lip_regression.h); expected lips under the recogniser's confusions, "
           "counted on each fold's training speakers (all of them: %s data/recognition/en_confusion.tsv)\n",
           same_confusion   ? "identical to the embedded"
           : !cache.empty() ? "differs from the embedded: the cached timelines are rounded to microseconds or older"

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
+#include "core/error.h"
 #include "labels/labels.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/blend_weights.h"
@@ -33,6 +35,31 @@ PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training,
     if (training[i].speaker != left_out && !training[i].timeline.low_confidence)
       count_phone_confusion(recognised[i], training[i].timeline, counts);
   return phone_confusion_from_counts(counts);
+}
+
+std::map<std::string, LipRegressionSums> lip_regression_sums(const std::filesystem::path& grid,
+                                                             const std::vector<TrainingUtterance>& training,
+                                                             const std::vector<SpeakerModel>& speakers,
+                                                             PhonePosteriorScorer& scorer, double posterior_scale, int reach,
+                                                             int step) {
+  std::map<std::string, LipRegressionSums> sums;
+  for (const TrainingUtterance& u : training) {
+    if (u.timeline.low_confidence) continue;
+    const FramePosteriors p = scorer.score(load_audio(grid / u.speaker / "audio" / (u.id + ".flac")), posterior_scale);
+    auto speaker = std::find_if(speakers.begin(), speakers.end(), [&](const SpeakerModel& s) { return s.name == u.speaker; });
+    if (speaker == speakers.end()) throw Error("internal: no normalisation for speaker " + u.speaker);
+    sums.try_emplace(u.speaker, lip_regression_layout(p.classes, reach, step)).first->second.add(u, *speaker, p);
+  }
+  return sums;
+}
+
+LipRegression lip_regression_without(const std::map<std::string, LipRegressionSums>& sums, const std::string& left_out,
+                                     double ridge) {
+  std::optional<LipRegressionSums> total;
+  for (const auto& [speaker, s] : sums)
+    if (speaker != left_out) total ? void(*total += s) : void(total.emplace(s));
+  if (!total) throw Error("no speaker left to learn the lip regression from");
+  return total->solve(ridge);
 }
 
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,

@@ -3,14 +3,18 @@
 // utterance's audio alone, offline (recognised phones, then synthesis, as `vocalip animate AUDIO` without text)
 // and live (`vocalip stream` without text: 100 ms pieces, the stream's look-ahead).
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "align/phone_posteriors.h"
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "synth/lip_regression.h"
 #include "synth/phone_confusion.h"
 #include "synth/synthesize.h"
 #include "synthesis_methods.h"
+#include "training/lip_regression_training.h"
 #include "training/train.h"
 
 namespace vocalip::bench {
@@ -23,6 +27,18 @@ Timeline recognised_timeline(const std::filesystem::path& audio_file, const std:
 // speaker but left_out (empty: all) whose alignment is confident; recognised[i] is training[i]'s.
 PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training, const std::vector<Timeline>& recognised,
                                  const std::string& left_out);
+
+// Each training speaker's lip regression sums over their confidently aligned utterances (their audio's posteriors at
+// posterior_scale; lips normalised with their entry of speakers, the model's), with the window of reach and step.
+std::map<std::string, LipRegressionSums> lip_regression_sums(const std::filesystem::path& grid,
+                                                             const std::vector<TrainingUtterance>& training,
+                                                             const std::vector<SpeakerModel>& speakers,
+                                                             PhonePosteriorScorer& scorer, double posterior_scale, int reach,
+                                                             int step);
+
+// The regression learnt from every speaker's sums but left_out's.
+LipRegression lip_regression_without(const std::map<std::string, LipRegressionSums>& sums, const std::string& left_out,
+                                     double ridge);
 
 // The live stream's frames without text: trajectory = the frames' lip estimate, shown = sum K_n w_n of their weights.
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,

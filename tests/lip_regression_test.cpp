@@ -97,7 +97,8 @@ TEST(LipRegression, TheFileFormatRoundTripsAndDamagedFilesAreOneLineErrors) {
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     return message;
   };
-  EXPECT_EQ(damaged("\t4\nheight", "\nheight"), "x.tsv line 6: width, height and closed need 5 coefficients each (1 + taps x classes)");
+  EXPECT_EQ(damaged("\t4\nheight", "\nheight"),
+            "x.tsv line 6: width, height and closed need 5 coefficients each (1 + taps x classes)");
   EXPECT_EQ(damaged("\t3\t4", "\t3\tfour"), "x.tsv line 4: 'four' is not a number");
   EXPECT_EQ(damaged("height", "heigth"),
             "x.tsv line 5: unknown row 'heigth' (expected classes, taps, tap_frames, width, height, closed)");
@@ -105,6 +106,32 @@ TEST(LipRegression, TheFileFormatRoundTripsAndDamagedFilesAreOneLineErrors) {
             "x.tsv line 3: tap_frames must be whole numbers of frames, at most 1000");
   EXPECT_EQ(damaged("classes\tA\tB\n", ""), "x.tsv: no 'classes' row");
   EXPECT_EQ(damaged("\tB\n", "\tA\n"), "x.tsv line 1: classes must be named, each once");
+}
+
+TEST(LipRegression, ClearPeaksOfClosedBecomeBilabialsWhereTheTimelineHasNone) {
+  Timeline t;
+  t.recognised = true;
+  t.segments = {{0, 0.3, "sil", ""}, {0.3, 0.7, "AA", ""}, {0.7, 0.8, "M", ""}, {0.8, 1.2, "IY", ""}, {1.2, 1.5, "sil", ""}};
+  RegressedLips r;
+  r.lips = {0, 100, std::vector<LipSample>(151)};
+  r.closed.assign(151, 0.0);
+  auto bump = [&](int centre, double height) {
+    for (int i = centre - 4; i <= centre + 4; ++i) r.closed[size_t(i)] = height * (1 - std::abs(i - centre) / 5.0);
+  };
+  bump(50, 0.9);   // in the vowel: a closure the recogniser missed
+  bump(77, 0.9);   // on the recognised M: already one
+  bump(100, 0.2);  // too faint
+  const Timeline out = with_regressed_closures(t, r, 0.3);
+  const std::vector<PhoneSegment> expected = {{0, 0.3, "sil", ""},   {0.3, 0.47, "AA", ""}, {0.47, 0.53, "M", ""},
+                                              {0.53, 0.7, "AA", ""}, {0.7, 0.8, "M", ""},   {0.8, 1.2, "IY", ""},
+                                              {1.2, 1.5, "sil", ""}};
+  ASSERT_EQ(out.segments.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(out.segments[i].phone, expected[i].phone) << i;
+    EXPECT_NEAR(out.segments[i].start, expected[i].start, 1e-9) << i;
+    EXPECT_NEAR(out.segments[i].end, expected[i].end, 1e-9) << i;
+  }
+  EXPECT_EQ(with_regressed_closures(t, r, 2).segments, t.segments);
 }
 
 // On real speech the embedded regression opens the mouth for the vowels and keeps it near rest in the silence

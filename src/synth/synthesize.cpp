@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "phones/phone_set.h"
 #include "synth/expected_lip_motion.h"
+#include "synth/timeline_check.h"
 
 namespace vocalip {
 namespace {
@@ -80,11 +81,12 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   }
   if (options.recognition_samples < 0) throw Error("internal: recognition_samples must not be negative");
   // The confusions are counted for the English recogniser (a Japanese timeline's phones are Japanese ones).
-  const double duration = timeline.segments.back().end;
   const bool recognised_english = timeline.recognised && timeline.language == Language::English;
   const bool regressed = recognised_english && options.posteriors;
   if (regressed && !(options.regression_weight >= 0 && options.regression_weight <= 1))
     throw Error("internal: regression_weight must be within [0, 1]");
+  if (regressed) check_timeline(timeline);  // lip motion checks it on the other paths
+
   if (regressed && options.regression_weight == 1)
     result.motion.trajectory = {};
   else if (recognised_english && options.recognition_samples > 0)
@@ -95,6 +97,7 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
     result.motion = estimate_lip_motion(timeline, model, options.motion);
   // With the regression, the blend fit closes the mouth at its closures too.
   Timeline blend_timeline;
+  const double duration = timeline.segments.back().end;
   if (regressed) {
     RegressedLips regressed_lips = mixed_with_regression(result.motion.trajectory, options, duration);
     blend_timeline = with_regressed_closures(timeline, regressed_lips, options.regressed_closure_threshold);
