@@ -56,6 +56,7 @@
 #include <vector>
 
 #include "align/aligner.h"
+#include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "capture/video_capture.h"
@@ -240,7 +241,7 @@ std::vector<TrainingUtterance> load_captured_speaker(const std::filesystem::path
 // The lip regression's choices (--set regression_ridge, posterior_scale, regression_reach, regression_step,
 // regression_weight: the share of the regressed lips in the mixed row).
 struct RegressionChoice {
-  double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5;
+  double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost;
   int reach = kRegressionReachFrames, step = kRegressionStepFrames;
 };
 
@@ -289,6 +290,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.ridge = value;
   else if (name == "posterior_scale")
     regression.posterior_scale = value;
+  else if (name == "loop_entry_cost")
+    regression.loop_entry_cost = value;
   else if (name == "regression_weight")
     regression.weight = value;
   else if (name == "regression_reach")
@@ -551,8 +554,17 @@ int main(int argc, char** argv) {
                    options.confusion = &confusion_of.at(&m);
                    return from_synthesis(recognised.at(&t), m, options);
                  }},
-          Method{"voice only, offline (lip regression)", regressed(1)},
+          Method{"voice only, offline (lip regression, PocketSphinx's phones)", regressed(1)},
           Method{"voice only, offline (regression and expected lips mixed)", regressed(regression_choice.weight)},
+          Method{"voice only, offline (lip regression, phones of a loop over the posteriors: animate)",
+                 [&](const Timeline& t, const UnitModel& m) {
+                   SynthesisOptions options = ours;
+                   options.posteriors = &posteriors_of.at(&t);
+                   options.regression = &regression_of.at(&m);
+                   const Timeline loop = phone_loop_timeline(posteriors_of.at(&t), recognised.at(&t).segments.back().end,
+                                                             regression_choice.loop_entry_cost);
+                   return from_synthesis(loop, m, options);
+                 }},
           Method{"voice only, offline (phones as recognised)",
                  [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, as_recognised); }}};
       if (live)

@@ -7,11 +7,13 @@
 #include <cmath>
 
 #include "align/aligner.h"
+#include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "core/embedded_data.h"
 #include "core/error.h"
 #include "model/default_model.h"
+#include "phones/phone_set.h"
 #include "synth/synthesize.h"
 #include "test_support.h"
 #include "training/grid_corpus.h"
@@ -191,6 +193,63 @@ TEST(LipRegression, LearningIsDeterministic) {
   for (int k = 0; k < 2; ++k)
     for (size_t j = 0; j < once.features(); ++j)
       ASSERT_NEAR(once.coefficients[size_t(k)][j], split.coefficients[size_t(k)][j], 1e-6) << k << " " << j;
+}
+
+}  // namespace
+}  // namespace vocalip
+
+namespace vocalip {
+namespace {
+
+// Without a transcript, `animate` fits the weights on the phones of a loop over the posteriors (align/phone_loop.h):
+// noise and room tone are one pause (the mouth at rest), real speech has its vowels where the alignment has them.
+TEST(PhoneLoop, NoiseIsOnePause) {
+  testing::TempDir dir;
+  for (const char* volume : {"0.002", "0.3"}) {
+    const std::filesystem::path noise = dir / (std::string("noise") + volume + ".wav");
+    ASSERT_EQ(std::system(("sox -R -n -r 16000 -c 1 '" + noise.string() + "' synth 2 whitenoise vol " + volume).c_str()), 0);
+    const Audio audio = load_audio(noise);
+    const Timeline t = phone_loop_timeline(PhonePosteriorScorer().score(audio), audio.duration());
+    ASSERT_EQ(t.segments.size(), 1u) << volume;
+    EXPECT_EQ(t.segments[0].phone, kPause);
+    EXPECT_EQ(t.segments[0].end, audio.duration());
+    EXPECT_TRUE(t.recognised);
+  }
+}
+
+TEST(PhoneLoop, OnRealSpeechTheVowelsAreWhereTheAlignmentHasThem) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");
+  const auto grid = testing::shared_data() / "grid";
+  const PhoneSet& english = phone_set(Language::English);
+  auto is_vowel = [&](const Timeline& t, double time) {
+    for (const PhoneSegment& s : t.segments)
+      if (time >= s.start && time < s.end) {
+        const PhoneInfo* p = english.find(s.phone);
+        return p && p->kind == PhoneKind::Vowel;
+      }
+    return false;
+  };
+  PhonePosteriorScorer scorer;
+  Aligner aligner;
+  int vowel_frames = 0, found = 0, other_frames = 0, false_vowels = 0, checked = 0;
+  for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::ValidationSentences)) {
+    if (++checked > 12) break;
+    const TrainingUtterance u = load_grid_utterance(grid, id, &aligner);
+    const Audio audio = load_audio(grid / id.speaker / "audio" / (id.id + ".flac"));
+    const Timeline loop = phone_loop_timeline(scorer.score(audio), audio.duration());
+    EXPECT_EQ(loop.segments.front().start, 0);
+    EXPECT_EQ(loop.segments.back().end, audio.duration());
+    for (double t = 0.005; t < audio.duration(); t += 0.01) {
+      const bool aligned = is_vowel(u.timeline, t), recognised = is_vowel(loop, t);
+      if (aligned)
+        ++vowel_frames, found += recognised;
+      else
+        ++other_frames, false_vowels += recognised;
+    }
+  }
+  // On these 12: 77.5 % of the aligned vowel frames are vowels, 5.5 % of the others (PocketSphinx's: 81.8 % found).
+  EXPECT_GT(double(found) / vowel_frames, 0.7);
+  EXPECT_LT(double(false_vowels) / other_frames, 0.15);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
@@ -110,9 +111,13 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
     duration = audio.duration();
     // Without text there is no script to tell the language by: auto recognises English phones.
     const Language language = choose_language(line.lang, "");
-    timeline = recognise_phones(audio, {}, {}, language);
-    std::optional<FramePosteriors> posteriors;
-    if (language == Language::English) posteriors = PhonePosteriorScorer().score(audio);
+    std::optional<FramePosteriors> posteriors;  // English: as `vocalip animate AUDIO` (cli/commands.h, read_utterance)
+    if (language == Language::English) {
+      posteriors = PhonePosteriorScorer().score(audio);
+      timeline = phone_loop_timeline(*posteriors, duration);
+    } else {
+      timeline = recognise_phones(audio, {}, {}, language);
+    }
     return export_bytes(animation_of(std::move(timeline), duration, resources, posteriors ? &*posteriors : nullptr), format,
                         export_options);
   }

@@ -54,7 +54,8 @@ struct Utterance {
 // The phone timeline of the utterance: read from --labels, aligned to the audio, or timed from the text alone.
 // Shows progress on stderr for long audio and warns when the audio matches the text poorly (unless quiet).
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
-// for_synthesis: whether to score phone posteriors for recognised English (align needs the timeline alone).
+// for_synthesis: recognised English is then the phones of a loop over the phone posteriors, which synthesis regresses
+// the lips from (align/phone_loop.h); otherwise PocketSphinx's phone decoding (align/phone_recognition.h).
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt, bool for_synthesis = true);
 
 // --lang's help: what it means with a transcript and without one.

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "align/aligner.h"
+#include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
@@ -129,8 +130,13 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
            input.json_progress, "note");
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
-    utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
-    if (for_synthesis && language == Language::English) utterance.posteriors = PhonePosteriorScorer().score(*audio);
+    if (for_synthesis && language == Language::English) {
+      // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
+      utterance.posteriors = PhonePosteriorScorer().score(*audio);
+      utterance.timeline = phone_loop_timeline(*utterance.posteriors, audio->duration());
+    } else {
+      utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
+    }
     return utterance;
   }
   std::string text = utterance_text(input);
