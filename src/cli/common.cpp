@@ -2,11 +2,12 @@
 
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "align/aligner.h"
+#include "align/phone_loop.h"
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
@@ -102,7 +103,14 @@ void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_l
       ->check(CLI::IsMember({"json"}));
 }
 
-Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio) {
+SynthesisOptions Utterance::synthesis(double fps) const {
+  SynthesisOptions options;
+  options.fps = fps;
+  if (posteriors) options.posteriors = &*posteriors;
+  return options;
+}
+
+Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio, bool for_synthesis) {
   if (!audio && !input.audio.empty()) audio = load_audio(input.audio);
   Utterance utterance;
   if (!input.labels.empty()) {
@@ -122,7 +130,13 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
            input.json_progress, "note");
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
-    utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
+    if (for_synthesis && language == Language::English) {
+      // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
+      utterance.posteriors = PhonePosteriorScorer().score(*audio);
+      utterance.timeline = phone_loop_timeline(*utterance.posteriors, audio->duration());
+    } else {
+      utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
+    }
     return utterance;
   }
   std::string text = utterance_text(input);
