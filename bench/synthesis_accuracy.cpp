@@ -68,6 +68,7 @@
 #include "model/vocalic_units.h"
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
+#include "grid_sets.h"
 #include "synthesis_methods.h"
 #include "training/adapt.h"
 #include "training/grid_corpus.h"
@@ -83,65 +84,8 @@ using namespace vocalip::bench;
 
 constexpr double kEvaluationFps = 100;             // the weights are continuous; 100 fps resolves them
 constexpr double kClosureToleranceSeconds = 0.04;  // one GRID video frame (the lips are measured at 25 fps)
-constexpr double kSpeechMarginSeconds = 0.1;       // speech frames: this far around the GRID words
 // A rig's mouth is closed only where its vowel weights are near 0 (its neutral shape is the closed mouth).
 constexpr double kRigClosedHeight = 0.05;
-
-struct Measured {
-  std::vector<double> times;
-  std::vector<LipSample> lips;  // normalised like the model's units
-  std::vector<bool> valid;
-};
-
-Measured normalise(const LipTrack& track, const SpeakerModel& speaker) {
-  Measured out;
-  for (const LipFrame& f : track.frames) {
-    out.times.push_back(f.time);
-    out.lips.push_back({(f.width / f.face_scale - speaker.neutral_width) / speaker.width_scale,
-                        (f.inner_height / f.face_scale - speaker.neutral_height) / speaker.height_scale});
-    out.valid.push_back(f.valid);
-  }
-  return out;
-}
-
-// A speaker's own neutral and range from their lips and aligned timelines, as the trainer finds them.
-SpeakerModel own_normalisation(const std::string& name, const std::vector<TrainingUtterance>& utterances) {
-  std::vector<std::vector<ScaledFrame>> frames;
-  frames.reserve(utterances.size());
-  std::vector<SpeakerTake> takes;
-  for (const TrainingUtterance& u : utterances) {
-    frames.push_back(scaled_frames(u.lips));
-    if (!u.timeline.low_confidence) takes.push_back({&frames.back(), &u.timeline});
-  }
-  return speaker_normalisation(name, takes);
-}
-
-struct Utterance {
-  TrainingUtterance data;  // lips (the reference) and the aligned timeline
-  Measured measured;
-  double speech_begin = 0,
-         speech_end = 0;  // kSpeechMarginSeconds around the GRID words
-};
-
-// One row group of the table: one speaker's utterances and the model that has not seen them.
-struct Set {
-  std::string name;
-  std::string pool;  // sets of one pool are pooled (z-scored per set) into one
-                     // row per method
-  std::vector<Utterance> utterances;
-  const UnitModel* model = nullptr;
-};
-
-Utterance make_utterance(const std::filesystem::path& grid, TrainingUtterance data, const SpeakerModel& normalisation) {
-  Utterance u;
-  u.measured = normalise(data.lips, normalisation);
-  double first = 1e9, last = -1e9;
-  for (const TimedWord& w : read_grid_alignment(grid, {data.speaker, data.id, ""}))
-    if (!w.phones.empty()) first = std::min(first, w.start), last = std::max(last, w.end);
-  u.speech_begin = first - kSpeechMarginSeconds, u.speech_end = last + kSpeechMarginSeconds;
-  u.data = std::move(data);
-  return u;
-}
 
 struct Method {
   std::string name;
@@ -181,59 +125,6 @@ std::string fixed(double v, int digits) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
   return buffer;
-}
-
-// The utterance with its timeline forced-aligned from its audio by a fresh Aligner (as align_grid_corpus does), or
-// read from the cache folder if it holds it (and written there if not).
-TrainingUtterance load_aligned(const std::filesystem::path& grid, const GridUtteranceId& id, const std::filesystem::path& cache) {
-  const std::filesystem::path cached = cache.empty() ? cache : cache / (id.speaker + "_" + id.id + ".json");
-  if (!cache.empty() && std::filesystem::exists(cached)) {
-    TrainingUtterance u = load_grid_utterance(grid, id);  // lips (and word timings, replaced here)
-    u.timeline = read_labels(cached);
-    return u;
-  }
-  Aligner aligner;
-  TrainingUtterance u = load_grid_utterance(grid, id, &aligner);
-  if (!cache.empty()) write_labels(u.timeline, cached);
-  return u;
-}
-
-std::vector<TrainingUtterance> load_all(const std::filesystem::path& grid, const std::vector<GridUtteranceId>& ids,
-                                        const std::filesystem::path& cache, const char* what) {
-  std::vector<TrainingUtterance> out;
-  for (size_t i = 0; i < ids.size(); ++i) {
-    out.push_back(load_aligned(grid, ids[i], cache));
-    if ((i + 1) % 100 == 0 || i + 1 == ids.size()) std::fprintf(stderr, "\raligning %s: %zu/%zu", what, i + 1, ids.size());
-  }
-  std::fprintf(stderr, "\n");
-  return out;
-}
-
-// The utterances of one speaker folder that kept their video: lips captured from the video, timeline forced-aligned
-// from the video's audio and the words of the GRID alignment (as `vocalip capture`).
-std::vector<TrainingUtterance> load_captured_speaker(const std::filesystem::path& speaker_dir) {
-  std::vector<std::filesystem::path> videos;
-  for (const auto& entry : std::filesystem::directory_iterator(speaker_dir / "video"))
-    if (entry.path().extension() == ".mpg") videos.push_back(entry.path());
-  std::sort(videos.begin(), videos.end());
-  std::vector<TrainingUtterance> out;
-  for (const std::filesystem::path& video : videos) {
-    const std::string id = video.stem().string();
-    std::string words;
-    for (const TimedWord& w : read_grid_alignment(speaker_dir.parent_path(), {speaker_dir.filename().string(), id, ""}))
-      if (!w.phones.empty()) words += (words.empty() ? "" : " ") + w.text;
-    TrainingUtterance u;
-    u.speaker = speaker_dir.filename().string();
-    u.id = id;
-    u.lips = capture_lips(video);
-    Aligner aligner;
-    u.timeline = aligner.align(extract_audio(video),
-                               grid_transcript(words));  // on the clock of the capture
-    std::fprintf(stderr, "\rcapturing and aligning %s: %zu/%zu", u.speaker.c_str(), out.size() + 1, videos.size());
-    out.push_back(std::move(u));
-  }
-  std::fprintf(stderr, "\n");
-  return out;
 }
 
 // --set NAME=VALUE: one option of "this method" and its ablations, or of
@@ -586,7 +477,9 @@ int main(int argc, char** argv) {
         "Synthesis accuracy on GRID, forced-aligned timelines; validation leaves each speaker but s1 out in turn (model of the "
         "whole training split: %zu utterances of %zu speakers, %zu units, %zu bytes, trained in %.1f s, %s)\n",
         training.size(), model.speakers.size(), model.units.size(), serialize_model(model).size(), train_seconds,
-        same ? "byte-identical to the embedded default model" : "differs from the embedded default model (retrain it?)");
+        same             ? "byte-identical to the embedded default model"
+        : !cache.empty() ? "differs from the embedded default model: the cached timelines are rounded to microseconds or older"
+                         : "differs from the embedded default model (retrain it?)");
     if (voice_only)
       std::printf(
           "voice only: recognised phones (align/phone_recognition.h); the lip regression on phone posteriors learnt on each "
