@@ -9,6 +9,38 @@
 #include "core/error.h"
 
 namespace vocalip {
+namespace {
+
+// Narrow-band audio (telephone: sampled at 8 kHz, whatever rate it was stored at later) has next to nothing above
+// 4 kHz, where the acoustic model hears fricatives and bursts. The share of the energy above kNarrowBandHz: a
+// high-pass FIR (windowed sinc, Blackman: -74 dB below about kNarrowBandHz - 350 Hz) over the whole recording.
+constexpr double kNarrowBandHz = 4600;
+// Measured: GRID (43 recordings of its six speakers), ja-speech's 18 and the bundled example 1.6e-4 and more; GRID and
+// ja-speech resampled to 8 kHz and back 1.1e-8 and less.
+constexpr double kNarrowBandShare = 1e-6;
+
+double share_above(const std::vector<float>& samples, double hz) {
+  constexpr int kTaps = 127, kMiddle = kTaps / 2;
+  const double pi = std::acos(-1.0), cutoff = hz / kAlignSampleRate;
+  std::vector<double> taps(kTaps);
+  for (int n = 0; n < kTaps; ++n) {
+    const double m = n - kMiddle;
+    const double low_pass = m == 0 ? 2 * cutoff : std::sin(2 * pi * cutoff * m) / (pi * m);
+    const double window = 0.42 - 0.5 * std::cos(2 * pi * n / (kTaps - 1)) + 0.08 * std::cos(4 * pi * n / (kTaps - 1));
+    taps[size_t(n)] = (n == kMiddle ? 1.0 : 0.0) - low_pass * window;
+  }
+  // Every 4th output sample: as good an estimate of the share, at a quarter of the cost.
+  double above = 0, total = 0;
+  for (size_t i = kTaps; i < samples.size(); i += 4) {
+    double y = 0;
+    for (int n = 0; n < kTaps; ++n) y += taps[size_t(n)] * samples[i - size_t(n)];
+    above += y * y;
+    total += double(samples[i - kMiddle]) * samples[i - kMiddle];
+  }
+  return total > 0 ? above / total : 0;
+}
+
+}  // namespace
 
 Timeline recognise_phones(const Audio& input, const AlignerOptions& options, const Progress& progress, Language language) {
   if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
@@ -34,6 +66,7 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
   Timeline timeline;
   timeline.recognised = true;
   timeline.language = language;
+  timeline.low_confidence = share_above(audio.samples, kNarrowBandHz) < kNarrowBandShare;
   const double duration = audio.duration();
   // The last frame's analysis window reaches past the end of the audio: the timeline ends where the audio does.
   for (PhoneSegment& s : recogniser.phones(0).segments)

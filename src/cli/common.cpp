@@ -123,6 +123,12 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
     utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
+    if (utterance.timeline.low_confidence && !input.quiet)
+      warn(
+          "the audio has next to nothing above 4 kHz (narrow band, as telephone audio): the phones recognised from it "
+          "are less sure (GRID at 8 kHz: the right vowel on 37 % of vowel frames, 51 % wideband); a transcript or "
+          "wideband audio does better",
+          input.json_progress);
     return utterance;
   }
   std::string text = utterance_text(input);
