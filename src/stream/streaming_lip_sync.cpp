@@ -44,6 +44,8 @@ void check(const StreamOptions& options) {
     fail(m.str());
   }
   if (!(options.history > 0 && options.history <= 60)) fail("stream history must be more than 0 and at most 60 s");
+  if (!(options.live_recognition_history > 0 && options.live_recognition_history <= 60))
+    fail("stream history without a transcript must be more than 0 and at most 60 s");
   if (!(options.seam_seconds > 0 && options.seam_seconds <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
   if (options.live_recognition_samples < 0) fail("live recognition samples must not be negative");
   if (!(options.synthesis.fps >= kMinFps && options.synthesis.fps <= kMaxFps)) {
@@ -130,7 +132,8 @@ struct StreamingLipSync::Impl {
     if (from >= to) return;
     const double fps = options.synthesis.fps;
     size_t first_frame = 0;
-    const Timeline timeline = window(std::max(0.0, frame_time(from) - options.history), end_of_audio, first_frame);
+    const double history = recognised ? options.live_recognition_history : options.history;
+    const Timeline timeline = window(std::max(0.0, frame_time(from) - history), end_of_audio, first_frame);
     SynthesisOptions synthesis = options.synthesis;
     // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
     synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;

@@ -48,6 +48,11 @@ struct StreamOptions {
   // recognition_samples, which offline synthesis uses): fewer than offline, since a window is synthesised anew for
   // every piece of audio.
   int live_recognition_samples = 8;
+  // Without a transcript, the s of committed phones before the frame that each window holds, instead of `history`:
+  // the window's cost grows with its length, and the expected lips at the frame need less behind it (GRID validation,
+  // live height r trajectory / shown: 2 s 0.426 / 0.417, 1 s 0.445 / 0.426, 0.75 s 0.440 / 0.423, 0.5 s 0.434 /
+  // 0.419; a 100 ms piece's CPU time falls by a third, README "Streaming").
+  double live_recognition_history = 0.5;
 };
 
 struct StreamFrame {
