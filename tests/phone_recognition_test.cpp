@@ -105,6 +105,10 @@ TEST(PhoneRecognition, TelephoneRateAudioIsResampledAndRecognised) {
   const Audio narrow = to_mono_resampled(wide.samples, 1, kAlignSampleRate, 8000);
   const Timeline timeline = recognise_phones(narrow);
   expect_contiguous_to(timeline, narrow.duration());
+  EXPECT_TRUE(narrow_band(narrow));
+  EXPECT_FALSE(narrow_band(wide));
+  // Narrow band whatever rate it is stored at.
+  EXPECT_TRUE(narrow_band(to_mono_resampled(narrow.samples, 1, 8000, 44100)));
   EXPECT_TRUE(
       std::any_of(timeline.segments.begin(), timeline.segments.end(), [](const PhoneSegment& s) { return s.phone != kPause; }));
 }

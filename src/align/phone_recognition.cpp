@@ -11,8 +11,7 @@
 namespace vocalip {
 namespace {
 
-// Narrow-band audio (telephone: sampled at 8 kHz, whatever rate it was stored at later) has next to nothing above
-// 4 kHz, where the acoustic model hears fricatives and bursts. The share of the energy above kNarrowBandHz: a
+// Narrow band: the share of the energy above kNarrowBandHz (telephone audio has next to nothing above 4 kHz): a
 // high-pass FIR (windowed sinc, Blackman: -74 dB below about kNarrowBandHz - 350 Hz) over the whole recording.
 constexpr double kNarrowBandHz = 4600;
 // Measured: GRID (43 recordings of its six speakers), ja-speech's 18 and the bundled example 1.6e-4 and more; GRID and
@@ -66,7 +65,6 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
   Timeline timeline;
   timeline.recognised = true;
   timeline.language = language;
-  timeline.low_confidence = share_above(audio.samples, kNarrowBandHz) < kNarrowBandShare;
   const double duration = audio.duration();
   // The last frame's analysis window reaches past the end of the audio: the timeline ends where the audio does.
   for (PhoneSegment& s : recogniser.phones(0).segments)
@@ -81,6 +79,11 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
   }
   if (progress) progress(1.0);
   return timeline;
+}
+
+bool narrow_band(const Audio& audio) {
+  if (audio.sample_rate != kAlignSampleRate) return narrow_band(to_mono_resampled(audio.samples, 1, audio.sample_rate));
+  return share_above(audio.samples, kNarrowBandHz) < kNarrowBandShare;
 }
 
 }  // namespace vocalip

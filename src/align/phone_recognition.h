@@ -11,12 +11,15 @@
 namespace vocalip {
 
 // Segments contiguous from 0 to the audio's end (pauses "sil"), words empty, Timeline::recognised and language
-// set. Audio at another rate than 16 kHz is resampled. Narrow-band audio (telephone: next to nothing above 4 kHz,
-// whatever rate it is stored at), where the acoustic model hears fricatives and bursts, is low_confidence: its phones
-// are less sure (40 GRID training sentences at 8 kHz: the aligned vowel recognised on 37 % of vowel frames, 51 %
-// wideband; a consonant's lip group on 35 %, 57 % wideband). progress as Aligner::align's. Throws Error if the audio is
+// set. Audio at another rate than 16 kHz is resampled. progress as Aligner::align's. Throws Error if the audio is
 // empty or the recogniser's model files are missing.
 Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}, const Progress& progress = {},
                           Language language = Language::English);
+
+// Whether the audio is narrow band (telephone: next to nothing above 4 kHz, whatever rate it is stored at), where
+// the acoustic model hears fricatives and bursts: phones recognised from it are less sure (40 GRID training sentences
+// at 8 kHz: the aligned vowel recognised on 37 % of vowel frames, 51 % wideband; a consonant's lip group on 35 %, 57 %
+// wideband), and callers mark their timeline low_confidence.
+bool narrow_band(const Audio& audio);
 
 }  // namespace vocalip

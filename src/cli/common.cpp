@@ -123,6 +123,7 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
     utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
+    utterance.timeline.low_confidence = narrow_band(*audio);
     if (utterance.timeline.low_confidence && !input.quiet)
       warn(
           "the audio has next to nothing above 4 kHz (narrow band, as telephone audio): the phones recognised from it "
