@@ -18,8 +18,9 @@
 // phones aside: a few bytes each).
 //
 // Without a transcript, the phones come from phone recognition (align/streaming_recogniser.h) instead, with
-// the same fixed-lag commits and windows (and no transcript to predict the next phones from): less accurate,
-// for speech whose words are not known in advance.
+// the same fixed-lag commits and windows (and no transcript to predict the next phones from), each window holding
+// live_recognition_history seconds of committed phones: less accurate, for speech whose words are not known in
+// advance.
 //
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
 #include <cstdint>
