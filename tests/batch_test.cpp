@@ -381,5 +381,33 @@ TEST(Batch, FolderOfAudioWithSameNamedTranscriptsAndOneWithout) {
   }
 }
 
+// Without a transcript, narrow-band (telephone) audio gets `vocalip animate`'s warning as the line's event and the
+// same output as animate; wideband audio neither. The folder and the output folder are given relative to the
+// working directory, as people type them (they were once joined to the folder twice).
+TEST(Batch, NarrowBandAudioWithoutTextWarnsAsAnimateDoes) {
+  const std::filesystem::path example = std::filesystem::path(VOCALIP_BUILD_DIR) / "examples/hello.wav";
+  TempDir dir;
+  std::filesystem::create_directories(dir / "voice");
+  std::filesystem::copy_file(example, dir / "voice" / "wide.wav");
+  ASSERT_EQ(testing::run_shell("sox " + shell_quoted(example) + " -r 8000 " + shell_quoted(dir / "voice" / "narrow.wav")).exit_code, 0);
+  auto run = testing::run_shell("cd " + shell_quoted(dir.path()) + " && '" + VOCALIP_CLI_PATH +
+                                 "' batch voice --output-dir anim --progress json </dev/null");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::map<std::string, nlohmann::json> done;
+  const auto by_kind = events(run.err);
+  for (auto [it, end] = by_kind.equal_range("done"); it != end; ++it)
+    done[std::filesystem::path(it->second["audio"].get<std::string>()).filename().string()] = it->second;
+  ASSERT_EQ(done.size(), 2u) << run.err;
+  ASSERT_TRUE(done["narrow.wav"].contains("warning")) << run.err;
+  EXPECT_NE(done["narrow.wav"]["warning"].get<std::string>().find("narrow band"), std::string::npos);
+  EXPECT_FALSE(done["wide.wav"].contains("warning")) << run.err;
+  for (const char* name : {"narrow", "wide"}) {
+    const auto alone = run_cli("animate " + shell_quoted(dir / "voice" / (std::string(name) + ".wav")) + " -q -o " +
+                               shell_quoted(dir / (std::string(name) + ".json")));
+    ASSERT_EQ(alone.exit_code, 0) << alone.err;
+    EXPECT_EQ(read_file(dir / "anim" / (std::string(name) + ".json")), read_file(dir / (std::string(name) + ".json"))) << name;
+  }
+}
+
 }  // namespace
 }  // namespace vocalip

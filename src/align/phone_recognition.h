@@ -21,5 +21,10 @@ Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}
 // at 8 kHz: the aligned vowel recognised on 37 % of vowel frames, 51 % wideband; a consonant's lip group on 35 %, 57 %
 // wideband), and callers mark their timeline low_confidence.
 bool narrow_band(const Audio& audio);
+// The one-line warning for it.
+inline constexpr const char* kNarrowBandWarning =
+    "the audio has next to nothing above 4 kHz (narrow band, as telephone audio): the phones recognised from it are less "
+    "sure (GRID at 8 kHz: the right vowel on 37 % of vowel frames, 51 % wideband); a transcript or wideband audio does "
+    "better";
 
 }  // namespace vocalip

@@ -98,7 +98,7 @@ std::string line_content_hash(const BatchLine& line, const BatchResources& resou
 }
 
 std::string animate_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
-                         bool* low_confidence) {
+                         std::string* warning) {
   ExportFormat format = export_format_for(line.output, line.format);
   ExportOptions export_options;
   if (!line.audio.empty()) export_options.sound_file = std::filesystem::absolute(line.audio).string();
@@ -118,6 +118,8 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
     } else {
       timeline = recognise_phones(audio, {}, {}, language);
     }
+    timeline.low_confidence = narrow_band(audio);  // as `vocalip animate` marks it
+    if (warning && timeline.low_confidence) *warning = kNarrowBandWarning;
     return export_bytes(animation_of(std::move(timeline), duration, resources, posteriors ? &*posteriors : nullptr), format,
                         export_options);
   }
@@ -132,7 +134,7 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
     if (!aligner) aligner = std::make_unique<Aligner>();
     timeline = aligner->align(audio, transcript);
   }
-  if (low_confidence) *low_confidence = timeline.low_confidence;
+  if (warning && timeline.low_confidence) *warning = "the audio matches the transcript poorly";
 
   return export_bytes(animation_of(std::move(timeline), duration, resources), format, export_options);
 }

@@ -43,9 +43,10 @@ std::string line_content_hash(const BatchLine& line, const BatchResources& resou
 
 // The output file's contents, exactly as `vocalip animate` writes them for the same inputs. aligner: this
 // thread's own (Aligner is not thread-safe); made on first need, so text-only batches never load it.
-// low_confidence is set when the audio matches the transcript poorly. Throws Error with a one-line reason.
+// warning is set (one line) where `vocalip animate` warns: the audio matches the transcript poorly, or, without a
+// transcript, it is narrow band. Throws Error with a one-line reason.
 std::string animate_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
-                         bool* low_confidence = nullptr);
+                         std::string* warning = nullptr);
 
 // The sidecar that records the hash an output was made from: <output>.vocalip-hash.
 std::filesystem::path hash_file_of(const std::filesystem::path& output);

@@ -59,7 +59,7 @@ LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resource
     if (!force && stored_hash(line.output) == hash) {
       outcome.status = LineOutcome::Status::Skipped;
     } else {
-      std::string contents = animate_line(line, resources, aligner, &outcome.low_confidence);
+      std::string contents = animate_line(line, resources, aligner, &outcome.warning);
       write_file_atomically(line.output, contents);
       write_file_atomically(hash_file_of(line.output), hash + "\n");
       outcome.status = LineOutcome::Status::Done;

@@ -23,9 +23,9 @@ struct LineOutcome {
   int line_number = 0;
   std::string audio;
   std::string output;
-  std::string error;            // Failed: one line
-  bool low_confidence = false;  // Done: the audio matches the transcript poorly
-  double seconds = 0;           // wall time of the line
+  std::string error;    // Failed: one line
+  std::string warning;  // Done: why its lips are less sure (one line), or empty
+  double seconds = 0;   // wall time of the line
 };
 
 struct BatchSummary {
@@ -42,7 +42,6 @@ BatchSummary run_batch(const Manifest& manifest, const BatchResources& resources
 
 // One line with this thread's aligner: skipped if its output exists and its sidecar holds the same hash (unless
 // force), else animated and written. Never throws: a failure is an outcome.
-LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
-                           bool force);
+LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner, bool force);
 
 }  // namespace vocalip

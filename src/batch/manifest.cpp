@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <map>
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/error.h"
 #include "core/input_limits.h"
@@ -17,9 +16,7 @@ namespace {
 constexpr std::array<const char*, 6> kColumns = {"audio", "text", "text_file", "lang", "output", "format"};
 constexpr std::array<const char*, 3> kAudioExtensions = {".wav", ".flac", ".ogg"};
 
-bool is_column(const std::string& name) {
-  return std::find(kColumns.begin(), kColumns.end(), name) != kColumns.end();
-}
+bool is_column(const std::string& name) { return std::find(kColumns.begin(), kColumns.end(), name) != kColumns.end(); }
 
 bool is_blank(std::string_view text) { return text.find_first_not_of(" \t\r\n") == std::string_view::npos; }
 
@@ -66,7 +63,8 @@ class ManifestBuilder {
     std::optional<std::string> problem = line_problem(line, !is_blank(line.text));
     if (!problem) {
       auto [first, inserted] = first_line_of_output_.emplace(line.output.lexically_normal().string(), line_number);
-      if (!inserted) problem = "output '" + line.output.string() + "' is also the output of line " + std::to_string(first->second);
+      if (!inserted)
+        problem = "output '" + line.output.string() + "' is also the output of line " + std::to_string(first->second);
     }
     if (problem)
       invalid(line_number, field("audio"), *problem);
@@ -99,8 +97,7 @@ std::string too_many_lines() {
 }
 
 std::string too_long_line() {
-  return "the line is longer than " + limits::size_text(limits::kManifestLineBytes) +
-         "; give long transcripts as text_file";
+  return "the line is longer than " + limits::size_text(limits::kManifestLineBytes) + "; give long transcripts as text_file";
 }
 
 std::vector<CsvRecord> csv_records(std::string_view text) {
@@ -169,22 +166,25 @@ Manifest read_folder(const std::filesystem::path& folder, const std::filesystem:
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     std::string extension = entry.path().extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (entry.is_regular_file() && std::find(kAudioExtensions.begin(), kAudioExtensions.end(), extension) != kAudioExtensions.end())
+    if (entry.is_regular_file() &&
+        std::find(kAudioExtensions.begin(), kAudioExtensions.end(), extension) != kAudioExtensions.end())
       audio_files.push_back(entry.path());
     if (audio_files.size() > limits::kManifestLines)
       throw Error("the folder holds more than " + std::to_string(limits::kManifestLines) +
                   " audio files, the most one batch takes; split it into several folders");
   }
   std::sort(audio_files.begin(), audio_files.end());
-  const std::filesystem::path outputs = output_dir.empty() ? folder : output_dir;
+  // The builder resolves relative fields against the folder: the files by their names, the outputs beside them or
+  // in output_dir as given (relative to the working directory, so made absolute here).
+  const std::filesystem::path outputs = output_dir.empty() ? std::filesystem::path() : std::filesystem::absolute(output_dir);
   ManifestBuilder builder(folder);
   int line_number = 0;
   for (const auto& audio : audio_files) {
     ++line_number;
     // Without its .txt, a file's phones are recognised from the voice alone.
     std::filesystem::path transcript = std::filesystem::path(audio).replace_extension(".txt");
-    builder.add(line_number, {{"audio", audio.string()},
-                              {"text_file", std::filesystem::exists(transcript) ? transcript.string() : ""},
+    builder.add(line_number, {{"audio", audio.filename().string()},
+                              {"text_file", std::filesystem::exists(transcript) ? transcript.filename().string() : ""},
                               {"output", (outputs / audio.stem()).string() + ".json"}});
   }
   Manifest manifest = builder.take();
@@ -202,8 +202,7 @@ Manifest parse_csv_manifest(std::string_view text, const std::filesystem::path& 
   for (const std::string& name : header)
     if (!is_column(name))
       throw Error("manifest header: unknown column '" + name + "'; columns are audio,text,text_file,lang,output,format");
-  if (std::find(header.begin(), header.end(), "output") == header.end())
-    throw Error("manifest header has no output column");
+  if (std::find(header.begin(), header.end(), "output") == header.end()) throw Error("manifest header has no output column");
   ManifestBuilder builder(base_dir);
   for (size_t r = 1; r < records.size(); ++r) {
     const CsvRecord& record = records[r];
@@ -212,8 +211,9 @@ Manifest parse_csv_manifest(std::string_view text, const std::filesystem::path& 
       continue;
     }
     if (record.fields.size() != header.size()) {
-      builder.invalid(record.line_number, "", std::to_string(record.fields.size()) + " fields where the header has " +
-                                                  std::to_string(header.size()) + "; quote fields that hold commas");
+      builder.invalid(record.line_number, "",
+                      std::to_string(record.fields.size()) + " fields where the header has " + std::to_string(header.size()) +
+                          "; quote fields that hold commas");
       continue;
     }
     std::map<std::string, std::string> fields;
@@ -266,8 +266,10 @@ Manifest read_manifest(const std::filesystem::path& path, const std::filesystem:
   std::string text = read_whole_file(path);
   std::string extension = path.extension().string();
   size_t first = text.find_first_not_of(" \t\r\n");
-  bool json_lines = extension == ".jsonl" || extension == ".ndjson" || (extension != ".csv" && first != std::string::npos && text[first] == '{');
-  Manifest manifest = json_lines ? parse_json_lines_manifest(text, path.parent_path()) : parse_csv_manifest(text, path.parent_path());
+  bool json_lines = extension == ".jsonl" || extension == ".ndjson" ||
+                    (extension != ".csv" && first != std::string::npos && text[first] == '{');
+  Manifest manifest =
+      json_lines ? parse_json_lines_manifest(text, path.parent_path()) : parse_csv_manifest(text, path.parent_path());
   manifest.path = path;
   return manifest;
 }

@@ -2,10 +2,9 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "batch/batch_runner.h"
 #include "cli/commands.h"
@@ -39,15 +38,15 @@ nlohmann::ordered_json line_event(const LineOutcome& outcome) {
   event["output"] = outcome.output;
   if (outcome.status == Status::Done) {
     event["seconds"] = std::round(outcome.seconds * 1000) / 1000;  // wall time to the millisecond, not 0.41223567
-    if (outcome.low_confidence) event["warning"] = "the audio matches the transcript poorly";
+    if (!outcome.warning.empty()) event["warning"] = outcome.warning;
   }
   return event;
 }
 
 int run_batch_command(const BatchOptions& options) {
   if (!(options.fps >= kMinFps && options.fps <= kMaxFps))
-    throw Error("--fps " + std::to_string(options.fps) + " is out of range; give " + std::to_string(int(kMinFps)) +
-                " to " + std::to_string(int(kMaxFps)));
+    throw Error("--fps " + std::to_string(options.fps) + " is out of range; give " + std::to_string(int(kMinFps)) + " to " +
+                std::to_string(int(kMaxFps)));
   if (!options.output_dir.empty() && !std::filesystem::is_directory(options.manifest))
     throw Error("--output-dir is for a folder of audio files; a manifest names each output itself");
   const ChosenModel chosen_model(options.model);
@@ -71,13 +70,14 @@ int run_batch_command(const BatchOptions& options) {
     else
       progress_line(double(finished) / double(manifest.size()));
   });
-  if (json) emit({{"event", "finished"}, {"succeeded", summary.succeeded}, {"failed", summary.failed}, {"skipped", summary.skipped}});
+  if (json)
+    emit({{"event", "finished"}, {"succeeded", summary.succeeded}, {"failed", summary.failed}, {"skipped", summary.skipped}});
 
   std::cerr << "vocalip: batch of " << manifest.size() << " lines: " << summary.succeeded - summary.skipped << " done, "
             << summary.skipped << " unchanged (skipped), " << summary.failed << " failed\n";
   for (const LineOutcome& failure : summary.failures)
-    std::cerr << "vocalip: line " << failure.line_number << (failure.audio.empty() ? "" : " (" + failure.audio + ")")
-              << ": " << failure.error << "\n";
+    std::cerr << "vocalip: line " << failure.line_number << (failure.audio.empty() ? "" : " (" + failure.audio + ")") << ": "
+              << failure.error << "\n";
   return summary.failed == 0 ? 0 : 1;
 }
 
@@ -85,9 +85,11 @@ int run_batch_command(const BatchOptions& options) {
 
 Run add_batch_command(CLI::App& app) {
   auto options = std::make_shared<BatchOptions>();
-  CLI::App* command = app.add_subcommand("batch", "Animate every line of a manifest (CSV or JSON lines) or a folder of audio + .txt");
-  command->add_option("manifest", options->manifest,
-                      "CSV (header: audio,text,text_file,lang,output,format), JSON lines with those keys, or a folder")
+  CLI::App* command =
+      app.add_subcommand("batch", "Animate every line of a manifest (CSV or JSON lines) or a folder of audio + .txt");
+  command
+      ->add_option("manifest", options->manifest,
+                   "CSV (header: audio,text,text_file,lang,output,format), JSON lines with those keys, or a folder")
       ->required();
   command->add_option("-j,--jobs", options->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   command->add_option("--progress", options->progress, "json: one JSON event a line on stderr")->check(CLI::IsMember({"json"}));

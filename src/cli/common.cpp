@@ -139,11 +139,7 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     }
     utterance.timeline.low_confidence = narrow_band(*audio);
     if (utterance.timeline.low_confidence && !input.quiet)
-      warn(
-          "the audio has next to nothing above 4 kHz (narrow band, as telephone audio): the phones recognised from it "
-          "are less sure (GRID at 8 kHz: the right vowel on 37 % of vowel frames, 51 % wideband); a transcript or "
-          "wideband audio does better",
-          input.json_progress);
+      warn(kNarrowBandWarning, input.json_progress);
     return utterance;
   }
   std::string text = utterance_text(input);
