@@ -19,7 +19,7 @@ Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}
 // Whether the audio is narrow band (telephone: next to nothing above 4 kHz, whatever rate it is stored at), where
 // the acoustic model hears fricatives and bursts: phones recognised from it are less sure (40 GRID training sentences
 // at 8 kHz: the aligned vowel recognised on 37 % of vowel frames, 51 % wideband; a consonant's lip group on 35 %, 57 %
-// wideband), and callers mark their timeline low_confidence.
+// wideband): voice_only_phones (voice_only_phones.h) marks the timeline low_confidence.
 bool narrow_band(const Audio& audio);
 // The one-line warning for it.
 inline constexpr const char* kNarrowBandWarning =

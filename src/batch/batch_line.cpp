@@ -4,9 +4,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "align/phone_loop.h"
-#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "core/input_limits.h"
@@ -111,17 +110,11 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
     duration = audio.duration();
     // Without text there is no script to tell the language by: auto recognises English phones.
     const Language language = choose_language(line.lang, "");
-    std::optional<FramePosteriors> posteriors;  // English: as `vocalip animate AUDIO` (cli/commands.h, read_utterance)
-    if (language == Language::English) {
-      posteriors = PhonePosteriorScorer().score(audio);
-      timeline = phone_loop_timeline(*posteriors, duration);
-    } else {
-      timeline = recognise_phones(audio, {}, {}, language);
-    }
-    timeline.low_confidence = narrow_band(audio);  // as `vocalip animate` marks it
-    if (warning && timeline.low_confidence) *warning = kNarrowBandWarning;
-    return export_bytes(animation_of(std::move(timeline), duration, resources, posteriors ? &*posteriors : nullptr), format,
-                        export_options);
+    VoiceOnlyPhones phones = voice_only_phones(audio, language, true);  // as `vocalip animate AUDIO`
+    if (warning && phones.timeline.low_confidence) *warning = kNarrowBandWarning;
+    return export_bytes(
+        animation_of(std::move(phones.timeline), duration, resources, phones.posteriors ? &*phones.posteriors : nullptr), format,
+        export_options);
   }
   Language language = choose_language(line.lang, text);
   Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);

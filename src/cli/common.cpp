@@ -6,9 +6,8 @@
 #include <sstream>
 
 #include "align/aligner.h"
-#include "align/phone_loop.h"
-#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
@@ -130,16 +129,10 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
            input.json_progress, "note");
     utterance.duration = audio->duration();
     ProgressLine progress("recognising", input, audio->duration() > kProgressFromSeconds);
-    if (for_synthesis && language == Language::English) {
-      // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
-      utterance.posteriors = PhonePosteriorScorer().score(*audio);
-      utterance.timeline = phone_loop_timeline(*utterance.posteriors, audio->duration());
-    } else {
-      utterance.timeline = recognise_phones(*audio, {}, std::ref(progress), language);
-    }
-    utterance.timeline.low_confidence = narrow_band(*audio);
-    if (utterance.timeline.low_confidence && !input.quiet)
-      warn(kNarrowBandWarning, input.json_progress);
+    VoiceOnlyPhones phones = voice_only_phones(*audio, language, for_synthesis, std::ref(progress));
+    utterance.timeline = std::move(phones.timeline);
+    utterance.posteriors = std::move(phones.posteriors);
+    if (utterance.timeline.low_confidence && !input.quiet) warn(kNarrowBandWarning, input.json_progress);
     return utterance;
   }
   std::string text = utterance_text(input);

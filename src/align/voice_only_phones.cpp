@@ -1,0 +1,26 @@
+#include "align/voice_only_phones.h"
+
+#include "align/phone_loop.h"
+#include "align/phone_posteriors.h"
+#include "align/phone_recognition.h"
+
+namespace vocalip {
+
+VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool for_synthesis, const Progress& progress) {
+  std::optional<Audio> resampled;
+  if (input.sample_rate != kAlignSampleRate && !input.samples.empty())
+    resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
+  const Audio& audio = resampled ? *resampled : input;
+  VoiceOnlyPhones out;
+  if (for_synthesis && language == Language::English) {
+    // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
+    out.posteriors = PhonePosteriorScorer().score(audio);
+    out.timeline = phone_loop_timeline(*out.posteriors, input.duration());
+  } else {
+    out.timeline = recognise_phones(audio, {}, progress, language);
+  }
+  out.timeline.low_confidence = narrow_band(audio);
+  return out;
+}
+
+}  // namespace vocalip

@@ -1,0 +1,24 @@
+#pragma once
+// The phones of a recording without its transcript, as every voice-only command takes them (`animate`, `render`,
+// `view`, `batch`, `align`): one place, so that `batch` writes what `animate` writes. English for synthesis: the
+// frame-level phone posteriors (kept: the lips are regressed from them) and a loop over them (phone_loop.h);
+// otherwise (Japanese, or the phones alone, as `align` gives them) PocketSphinx's phone decoding (phone_recognition.h).
+// The audio is resampled to 16 kHz once for all of it.
+#include <optional>
+
+#include "align/aligner.h"
+#include "audio/audio.h"
+#include "core/frame_posteriors.h"
+#include "core/timeline.h"
+
+namespace vocalip {
+
+struct VoiceOnlyPhones {
+  Timeline timeline;  // low_confidence where the audio is narrow band (narrow_band, phone_recognition.h)
+  std::optional<FramePosteriors> posteriors;
+};
+
+// Throws Error as recognise_phones does.
+VoiceOnlyPhones voice_only_phones(const Audio& audio, Language language, bool for_synthesis, const Progress& progress = {});
+
+}  // namespace vocalip
