@@ -136,6 +136,29 @@ TEST(LipRegression, ClearPeaksOfClosedBecomeBilabialsWhereTheTimelineHasNone) {
   EXPECT_EQ(with_regressed_closures(t, r, 2).segments, t.segments);
 }
 
+// A closure across a phone boundary cuts both phones; one too near the last added is dropped; one at the end is cut
+// at the end of the timeline.
+TEST(LipRegression, RegressedClosuresAcrossBoundariesAndAtTheEnd) {
+  Timeline t;
+  t.recognised = true;
+  t.segments = {{0, 0.3, "sil", ""}, {0.3, 0.7, "AA", ""}, {0.7, 1.0, "sil", ""}};
+  RegressedLips r;
+  r.lips = {0, 100, std::vector<LipSample>(104)};
+  r.closed.assign(104, 0.0);
+  for (int centre : {29, 37, 60, 99})
+    for (int i = centre - 3; i <= centre + 3; ++i) r.closed[size_t(i)] = 0.9 * (1 - std::abs(i - centre) / 4.0);
+  const std::vector<PhoneSegment> expected = {{0, 0.26, "sil", ""},  {0.26, 0.32, "M", ""}, {0.32, 0.57, "AA", ""},
+                                              {0.57, 0.63, "M", ""}, {0.63, 0.7, "AA", ""}, {0.7, 0.96, "sil", ""},
+                                              {0.96, 1.0, "M", ""}};
+  const Timeline out = with_regressed_closures(t, r, 0.3);
+  ASSERT_EQ(out.segments.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(out.segments[i].phone, expected[i].phone) << i;
+    EXPECT_NEAR(out.segments[i].start, expected[i].start, 1e-9) << i;
+    EXPECT_NEAR(out.segments[i].end, expected[i].end, 1e-9) << i;
+  }
+}
+
 // On real speech the embedded regression opens the mouth for the vowels and keeps it near rest in the silence
 // before the first word (GRID's own word timings say where).
 TEST(LipRegression, OnRealSpeechTheLipsOpenInTheVowelsAndRestInSilence) {

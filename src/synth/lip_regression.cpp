@@ -103,35 +103,47 @@ RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegressio
 }
 
 Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed, double threshold) {
-  std::vector<double> bilabials;  // centres of the timeline's own and of the added ones
+  std::vector<double> own;  // centres of the timeline's bilabials, in time order
   for (size_t i = 0; i < timeline.segments.size(); ++i)
-    if (lip_group(timeline, i) == "bilabial") bilabials.push_back((timeline.segments[i].start + timeline.segments[i].end) / 2);
+    if (lip_group(timeline, i) == "bilabial") own.push_back((timeline.segments[i].start + timeline.segments[i].end) / 2);
+  auto near_own = [&](double t) {
+    auto b = std::upper_bound(own.begin(), own.end(), t - kRegressedClosureSpacingSeconds);
+    return b != own.end() && *b < t + kRegressedClosureSpacingSeconds;
+  };
+  // The closures to add, in time order and disjoint (they are further apart than they are long).
+  struct Closure {
+    double begin, end;
+  };
+  std::vector<Closure> added;
   const std::vector<double>& closed = regressed.closed;
   const long reach = std::lround(kRegressedClosureSpacingSeconds / 2 * regressed.lips.sample_rate);
-  Timeline out = timeline;
+  const double first = timeline.segments.front().start, last = timeline.segments.back().end;
+  double previous = -1e300;  // the centre of the last one added
   for (long i = 0; i < long(closed.size()); ++i) {
     if (closed[size_t(i)] < threshold) continue;
     bool peak = true;
     for (long j = std::max(0L, i - reach); peak && j <= std::min(long(closed.size()) - 1, i + reach); ++j)
       peak = closed[size_t(j)] < closed[size_t(i)] || (closed[size_t(j)] == closed[size_t(i)] && j >= i);
     const double t = regressed.lips.time(size_t(i));
-    if (!peak || std::any_of(bilabials.begin(), bilabials.end(),
-                             [&](double b) { return std::abs(b - t) < kRegressedClosureSpacingSeconds; }))
-      continue;
-    const double begin = std::max(out.segments.front().start, t - kRegressedClosureSeconds / 2),
-                 end = std::min(out.segments.back().end, t + kRegressedClosureSeconds / 2);
-    std::vector<PhoneSegment> cut;
-    for (const PhoneSegment& s : out.segments) {
-      if (s.end <= begin || s.start >= end) {
-        cut.push_back(s);
-        continue;
-      }
-      if (s.start < begin) cut.push_back({s.start, begin, s.phone, s.word});
-      if (cut.empty() || cut.back().phone != "M" || cut.back().end != end) cut.push_back({begin, end, "M", ""});
-      if (s.end > end) cut.push_back({end, s.end, s.phone, s.word});
+    if (!peak || t - previous < kRegressedClosureSpacingSeconds || near_own(t)) continue;
+    added.push_back({std::max(first, t - kRegressedClosureSeconds / 2), std::min(last, t + kRegressedClosureSeconds / 2)});
+    previous = t;
+  }
+  // One pass: each segment cut around the closures that overlap it.
+  Timeline out = timeline;
+  out.segments.clear();
+  size_t next = 0;  // the first closure that may still overlap a segment
+  for (const PhoneSegment& s : timeline.segments) {
+    double from = s.start;
+    while (next < added.size() && added[next].end <= s.start) ++next;
+    for (size_t k = next; k < added.size() && added[k].begin < s.end; ++k) {
+      const Closure& c = added[k];
+      if (from < c.begin) out.segments.push_back({from, c.begin, s.phone, s.word});
+      if (out.segments.empty() || out.segments.back().phone != "M" || out.segments.back().end != c.end)
+        out.segments.push_back({c.begin, c.end, "M", ""});
+      from = std::max(from, c.end);
     }
-    out.segments = std::move(cut);
-    bilabials.push_back(t);
+    if (from < s.end) out.segments.push_back({from, s.end, s.phone, s.word});
   }
   return out;
 }
