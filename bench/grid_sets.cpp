@@ -39,6 +39,8 @@ Utterance make_utterance(const std::filesystem::path& grid, TrainingUtterance da
   for (const TimedWord& w : read_grid_alignment(grid, {data.speaker, data.id, ""}))
     if (!w.phones.empty()) first = std::min(first, w.start), last = std::max(last, w.end);
   u.speech_begin = first - kSpeechMarginSeconds, u.speech_end = last + kSpeechMarginSeconds;
+  u.audio = grid / data.speaker / "audio" / (data.id + ".flac");
+  if (!std::filesystem::exists(u.audio)) u.audio = grid / data.speaker / "video" / (data.id + ".mpg");
   u.data = std::move(data);
   return u;
 }

@@ -25,6 +25,7 @@ struct Utterance {
   TrainingUtterance data;  // lips (the reference) and the aligned timeline
   Measured measured;
   double speech_begin = 0, speech_end = 0;  // kSpeechMarginSeconds around the GRID words
+  std::filesystem::path audio;              // <speaker>/audio/<id>.flac, else the sound track of <speaker>/video/<id>.mpg
 };
 
 // One row group of the table: one speaker's utterances and the model that has not seen them.

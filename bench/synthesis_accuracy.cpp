@@ -25,10 +25,14 @@
 // then pool. "closure on a rig": the share of p/b/m whose shown height reaches kRigClosedHeight within a video frame
 // of the phone (every vowel weight near 0: the rig's mouth is shut).
 //
-// Methods: this method; the two baselines (timing only: hold targets with linear ramps; Gaussian interpolation), with
-// the same model's target shapes; "one-speaker model": this method with a model trained on s1's training sentences
-// alone (the recipe before issue 11, with this trainer); --compare-model FILE adds this method with any model file
-// (an earlier default: `git show REV:data/model/default.vocalip > old.vocalip`); and ablations.
+// Methods: this method, as `vocalip animate AUDIO --text ...` makes it: the units, and kTranscriptRegressionWeight of
+// the lips regressed from the phone posteriors of the utterance's audio (synth/lip_regression.h; each fold's regression
+// learnt from the training utterances without its left-out speaker, the default model's and the adapted models' from
+// all of them; --set transcript_regression_weight=W tries another share); the two baselines (timing only: hold targets with
+// linear ramps; Gaussian interpolation), with the same model's target shapes; "one-speaker model": this method with a model
+// trained on s1's training sentences alone (the recipe before issue 11, with this trainer); --compare-model FILE adds this method
+// with any model file (an earlier default: `git show REV:data/model/default.vocalip > old.vocalip`); and ablations, the first of
+// them the units alone (the method before the voice's share).
 //
 // --grid-adapt DIR (../shared/data/grid-adapt) adds the adaptation to one person: each speaker folder's videos are
 // captured by vocalip's own capture and aligned (as `vocalip capture`), split in two by position (even, odd); the
@@ -61,6 +65,7 @@
 #include "audio/audio.h"
 #include "capture/video_capture.h"
 #include "core/error.h"
+#include "grid_sets.h"
 #include "labels/labels.h"
 #include "lip_scores.h"
 #include "model/default_model.h"
@@ -68,7 +73,6 @@
 #include "model/vocalic_units.h"
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
-#include "grid_sets.h"
 #include "synthesis_methods.h"
 #include "training/adapt.h"
 #include "training/grid_corpus.h"
@@ -132,7 +136,8 @@ std::string fixed(double v, int digits) {
 // The lip regression's choices (--set regression_ridge, posterior_scale, regression_reach, regression_step,
 // regression_weight: the share of the regressed lips in the mixed row).
 struct RegressionChoice {
-  double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost;
+  double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost,
+         transcript_weight = kTranscriptRegressionWeight;
   int reach = kRegressionReachFrames, step = kRegressionStepFrames;
 };
 
@@ -186,6 +191,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.loop_entry_cost = value;
   else if (name == "regression_weight")
     regression.weight = value;
+  else if (name == "transcript_regression_weight")
+    regression.transcript_weight = value;
   else if (name == "regression_reach")
     regression.reach = static_cast<int>(value);
   else if (name == "regression_step")
@@ -367,35 +374,67 @@ int main(int argc, char** argv) {
       }
     }
 
-    SynthesisOptions first_instance = ours, least_energy = ours, gradient_descent = ours, no_enforcement = ours, vowels_only = ours;
+    // The lip regression (learnt from the training utterances' posteriors and lips, normalised with the model's
+    // speakers, which are the training speakers): each fold's without its left-out speaker; the default model's, and
+    // the models adapted from it, with all of them. Every utterance's posteriors, from its audio or its video's.
+    PhonePosteriorScorer scorer;
+    const std::map<std::string, LipRegressionSums> sums_of =
+        lip_regression_sums(grid, training, model.speakers, scorer, regression_choice.posterior_scale, regression_choice.reach,
+                            regression_choice.step);
+    std::map<const UnitModel*, LipRegression> regression_of;
+    regression_of[&model] = lip_regression_without(sums_of, "", regression_choice.ridge);
+    for (const auto& [speaker, fold_model] : fold_models)
+      regression_of[fold_model.get()] = lip_regression_without(sums_of, speaker, regression_choice.ridge);
+    auto regression_for = [&](const UnitModel& m) {
+      auto found = regression_of.find(&m);
+      return found != regression_of.end() ? &found->second : &regression_of.at(&model);
+    };
+    std::map<std::filesystem::path, FramePosteriors> posteriors_by_audio;
+    std::map<const Timeline*, const FramePosteriors*> posteriors_of;
+    for (const Set& set : sets)
+      for (const Utterance& u : set.utterances) {
+        auto [it, added] = posteriors_by_audio.try_emplace(u.audio);
+        if (added)
+          it->second = scorer.score(u.audio.extension() == ".mpg" ? extract_audio(u.audio) : load_audio(u.audio),
+                                    regression_choice.posterior_scale);
+        posteriors_of[&u.data.timeline] = &it->second;
+      }
+    // "this method" is `animate` with the transcript: the units, and a share of the lips regressed from the voice.
+    auto with_voice = [&](const Timeline& t, const UnitModel& m, SynthesisOptions options) {
+      options.posteriors = posteriors_of.at(&t);
+      options.regression = regression_for(m);
+      options.transcript_regression_weight = regression_choice.transcript_weight;
+      return from_synthesis(t, m, options);
+    };
+
+    SynthesisOptions first_instance = ours, least_energy = ours, gradient_descent = ours, no_enforcement = ours,
+                     vowels_only = ours;
     least_energy.motion.selection_temperature = 0;
     gradient_descent.motion.solver = ScaleSolver::GradientDescent;
     vowels_only.blend.coarticulate_consonants = false;
     first_instance.motion.selection = UnitSelection::FirstInstance;
     no_enforcement.motion.enforce_bilabial_closure = false, no_enforcement.blend.close_bilabials = false;
     std::vector<Method> methods = {
-        {"this method", [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, ours); }},
+        {"this method", [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, ours); }},
+        {"ablation: the units alone (no lips from the voice)",
+         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, ours); }},
         {"one-speaker model (s1)", [&](const Timeline& t, const UnitModel&) { return from_synthesis(t, one_speaker, ours); }},
         {"baseline: hold targets, linear ramps", [&](const Timeline& t, const UnitModel& m) { return hold_and_ramp(t, m); }},
         {"baseline: Gaussian interpolation", [&](const Timeline& t, const UnitModel& m) { return gaussian_interpolation(t, m); }},
-        {"ablation: no unit selection",
-         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, first_instance); }},
+        {"ablation: no unit selection", [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, first_instance); }},
         {"ablation: least-E instances alone (no selection temperature)",
-         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, least_energy); }},
-        {"ablation: gradient descent",
-         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, gradient_descent); }},
+         [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, least_energy); }},
+        {"ablation: gradient descent", [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, gradient_descent); }},
         {"ablation: no closure enforcement",
-         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, no_enforcement); }},
+         [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, no_enforcement); }},
         {"ablation: Gaussians in vowels only",
-         [&](const Timeline& t, const UnitModel& m) { return from_synthesis(t, m, vowels_only); }},
+         [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, vowels_only); }},
     };
     // --voice-only: the same utterances from their audio alone (GRID's <speaker>/audio/<id>.flac; the grid-eval and
     // adaptation sets keep theirs in their videos and are left out). Closure is still at the transcript's p/b/m.
     std::map<const Timeline*, std::filesystem::path> audio_of;
     std::map<const Timeline*, Timeline> recognised;
     std::map<const UnitModel*, PhoneConfusion> confusion_of;  // a fold's confusions, counted without its left-out speaker
-    std::map<const UnitModel*, LipRegression> regression_of;  // likewise the lip regression
-    std::map<const Timeline*, FramePosteriors> posteriors_of;
     bool same_confusion = false;
     SynthesisOptions as_recognised = ours;
     as_recognised.recognition_samples = 0;
@@ -418,25 +457,12 @@ int main(int argc, char** argv) {
               audio, cache.empty() ? cache : cache / ("recognised_" + u.data.speaker + "_" + u.data.id + ".json"));
         }
       }
-      // The lip regression: each fold's learnt without its left-out speaker, from the training utterances' posteriors
-      // and lips (normalised with the model's speakers, which are the training speakers).
-      PhonePosteriorScorer scorer;
-      const std::map<std::string, LipRegressionSums> sums_of =
-          lip_regression_sums(grid, training, model.speakers, scorer, regression_choice.posterior_scale, regression_choice.reach,
-                              regression_choice.step);
-      auto regression_without = [&](const std::string& left_out) {
-        return lip_regression_without(sums_of, left_out, regression_choice.ridge);
-      };
-      regression_of[&model] = regression_without("");
-      for (const auto& [speaker, fold_model] : fold_models) regression_of[fold_model.get()] = regression_without(speaker);
-      for (const auto& [timeline, audio] : audio_of)
-        posteriors_of[timeline] = scorer.score(load_audio(audio), regression_choice.posterior_scale);
       auto regressed = [&](double weight) {
         return [&, weight](const Timeline& t, const UnitModel& m) {
           SynthesisOptions options = ours;
           options.confusion = &confusion_of.at(&m);
-          options.posteriors = &posteriors_of.at(&t);
-          options.regression = &regression_of.at(&m);
+          options.posteriors = posteriors_of.at(&t);
+          options.regression = regression_for(m);
           options.regression_weight = weight;
           return from_synthesis(recognised.at(&t), m, options);
         };
@@ -454,9 +480,9 @@ int main(int argc, char** argv) {
           Method{"voice only, offline (lip regression, phones of a loop over the posteriors: animate)",
                  [&](const Timeline& t, const UnitModel& m) {
                    SynthesisOptions options = ours;
-                   options.posteriors = &posteriors_of.at(&t);
-                   options.regression = &regression_of.at(&m);
-                   const Timeline loop = phone_loop_timeline(posteriors_of.at(&t), recognised.at(&t).segments.back().end,
+                   options.posteriors = posteriors_of.at(&t);
+                   options.regression = regression_for(m);
+                   const Timeline loop = phone_loop_timeline(*posteriors_of.at(&t), recognised.at(&t).segments.back().end,
                                                              regression_choice.loop_entry_cost);
                    return from_synthesis(loop, m, options);
                  }},

@@ -2,12 +2,16 @@
 // runs, incremental re-runs and atomic outputs, on real speech (GRID s1 and pocketsphinx-testdata's LibriVox).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <csignal>
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "batch/batch_line.h"
 #include "batch/manifest.h"
 #include "core/error.h"
 #include "test_support.h"
@@ -52,10 +56,10 @@ std::vector<Speech> real_speech() {
   return speech;
 }
 
-#define REQUIRE_REAL_SPEECH()                                                                  \
-  VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");                                            \
-  if (!std::filesystem::exists(kLibrivox / "transcription"))                                   \
-    GTEST_SKIP() << "pocketsphinx-testdata not installed (" << kLibrivox << ")"
+#define REQUIRE_REAL_SPEECH()                                \
+  VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");          \
+  if (!std::filesystem::exists(kLibrivox / "transcription")) \
+  GTEST_SKIP() << "pocketsphinx-testdata not installed (" << kLibrivox << ")"
 
 // A CSV field, quoted ("" for a quote) so that commas and quotes in it are kept.
 std::string csv_field(const std::string& text) {
@@ -101,7 +105,8 @@ std::vector<std::string> temporary_files(const std::filesystem::path& dir) {
 
 TEST(BatchManifest, CsvQuotedFieldsEmptyFieldsAndLineNumbers) {
   Manifest manifest = parse_csv_manifest(
-      "\xEF\xBB\xBF" "output,text,audio,lang\r\n"
+      "\xEF\xBB\xBF"
+      "output,text,audio,lang\r\n"
       "a.json,\"hello, world\",a.wav,\r\n"
       "b.json,\"say \"\"hi\"\"\nagain\",,en\n"
       "\n"
@@ -124,14 +129,14 @@ TEST(BatchManifest, CsvQuotedFieldsEmptyFieldsAndLineNumbers) {
 TEST(BatchManifest, EachBadLineIsReportedWithItsNumberAndReason) {
   Manifest manifest = parse_csv_manifest(
       "audio,text,text_file,lang,output,format\n"
-      "a.wav,hello,,en,a.json,\n"      // good
-      ",,,en,b.json,\n"                // no audio and no text (audio alone is recognised)
-      "c.wav,hello,,fr,c.json,\n"      // unknown language
-      "d.wav,hello,t.txt,en,d.json,\n" // both text and text_file
-      "e.wav,hello,,en,,\n"            // no output
-      "f.wav,hello,,en,f.xyz,\n"       // unknown format
-      "g.wav,hello,,en,a.json,\n"      // same output as line 2
-      "h.wav,hello,en,h.json\n",       // a field short
+      "a.wav,hello,,en,a.json,\n"       // good
+      ",,,en,b.json,\n"                 // no audio and no text (audio alone is recognised)
+      "c.wav,hello,,fr,c.json,\n"       // unknown language
+      "d.wav,hello,t.txt,en,d.json,\n"  // both text and text_file
+      "e.wav,hello,,en,,\n"             // no output
+      "f.wav,hello,,en,f.xyz,\n"        // unknown format
+      "g.wav,hello,,en,a.json,\n"       // same output as line 2
+      "h.wav,hello,en,h.json\n",        // a field short
       "");
   ASSERT_EQ(manifest.lines.size(), 1u);
   std::map<int, std::string> reasons;
@@ -188,7 +193,8 @@ TEST(Batch, EveryOutputEqualsASingleAnimateRunAndJobsDoNotChangeIt) {
   ASSERT_EQ(two_jobs.exit_code, 0) << two_jobs.err;
   for (size_t i = 0; i < speech.size(); ++i) {
     std::filesystem::path single = dir / ("single" + std::to_string(i) + kExtensions[i % kExtensions.size()]);
-    auto animate = run_cli("animate " + shell_quoted(speech[i].audio) + " --text " + shell_quoted(speech[i].text) + " -o " + shell_quoted(single));
+    auto animate = run_cli("animate " + shell_quoted(speech[i].audio) + " --text " + shell_quoted(speech[i].text) + " -o " +
+                           shell_quoted(single));
     ASSERT_EQ(animate.exit_code, 0) << animate.err;
     const std::string expected = read_file(single);
     ASSERT_FALSE(expected.empty());
@@ -206,13 +212,13 @@ TEST(Batch, BrokenLinesAreReportedWhileEveryGoodLineCompletes) {
   write_file(dir / "not-a-folder", "a file where the output folder should be\n");
   const std::string out = (dir / "out").string();
   std::string csv = "audio,text,lang,output\n";
-  csv += speech[0].audio.string() + "," + speech[0].text + ",en," + out + "/good0.json\n";             // line 2
-  csv += (dir / "missing.wav").string() + ",hello there,en," + out + "/missing.json\n";                // line 3
-  csv += (dir / "corrupt.wav").string() + ",hello there,en," + out + "/corrupt.json\n";                // line 4
-  csv += speech[1].audio.string() + ",,en," + out + "/untranscribed.json\n";                           // line 5: recognised
-  csv += speech[2].audio.string() + "," + speech[2].text + ",fr," + out + "/french.json\n";            // line 6
+  csv += speech[0].audio.string() + "," + speech[0].text + ",en," + out + "/good0.json\n";   // line 2
+  csv += (dir / "missing.wav").string() + ",hello there,en," + out + "/missing.json\n";      // line 3
+  csv += (dir / "corrupt.wav").string() + ",hello there,en," + out + "/corrupt.json\n";      // line 4
+  csv += speech[1].audio.string() + ",,en," + out + "/untranscribed.json\n";                 // line 5: recognised
+  csv += speech[2].audio.string() + "," + speech[2].text + ",fr," + out + "/french.json\n";  // line 6
   csv += speech[3].audio.string() + "," + speech[3].text + ",en," + (dir / "not-a-folder/x.json").string() + "\n";  // 7
-  csv += speech[6].audio.string() + "," + speech[6].text + ",en," + out + "/good1.json\n";             // line 8
+  csv += speech[6].audio.string() + "," + speech[6].text + ",en," + out + "/good1.json\n";                          // line 8
   write_file(dir / "broken.csv", csv);
 
   auto run = run_cli("batch " + shell_quoted(dir / "broken.csv") + " --jobs 2 --progress json");
@@ -333,13 +339,17 @@ TEST(Batch, JsonLinesWithJapaneseTextFilesEqualSingleRuns) {
     std::string lang, output;
   };
   write_file(dir / "en.txt", english[6].text);
-  const std::vector<Line> lines = {{ja / "common_voice_ja_38833628.flac", ja / "common_voice_ja_38833628.txt", "ja", "ja0.json"},
-                                   {english[6].audio, dir / "en.txt", "en", "en.json"},
-                                   {ja / "common_voice_ja_38843402.flac", ja / "common_voice_ja_38843402.txt", "auto", "ja1.csv"}};
+  const std::vector<Line> lines = {
+      {ja / "common_voice_ja_38833628.flac", ja / "common_voice_ja_38833628.txt", "ja", "ja0.json"},
+      {english[6].audio, dir / "en.txt", "en", "en.json"},
+      {ja / "common_voice_ja_38843402.flac", ja / "common_voice_ja_38843402.txt", "auto", "ja1.csv"}};
   std::string jsonl;
   for (const Line& line : lines)
-    jsonl += nlohmann::json{{"audio", line.audio.string()}, {"text_file", line.text_file.string()}, {"lang", line.lang},
-                            {"output", line.output}}.dump() + "\n";
+    jsonl +=
+        nlohmann::json{
+            {"audio", line.audio.string()}, {"text_file", line.text_file.string()}, {"lang", line.lang}, {"output", line.output}}
+            .dump() +
+        "\n";
   write_file(dir / "m.jsonl", jsonl);  // relative outputs: beside the manifest
   auto run = run_cli("batch " + shell_quoted(dir / "m.jsonl") + " --jobs 2");
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -369,13 +379,16 @@ TEST(Batch, FolderOfAudioWithSameNamedTranscriptsAndOneWithout) {
   auto by_kind = events(run.err);
   EXPECT_EQ(by_kind.count("done"), 4u) << run.err;
   // The file without a transcript is animated from its recognised phones, as `animate` without text does.
-  auto alone = run_cli("animate " + shell_quoted(dir / "voice" / "untranscribed.wav") + " -q -o " + shell_quoted(dir / "alone.json"));
+  auto alone =
+      run_cli("animate " + shell_quoted(dir / "voice" / "untranscribed.wav") + " -q -o " + shell_quoted(dir / "alone.json"));
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   EXPECT_EQ(read_file(dir / "anim" / "untranscribed.json"), read_file(dir / "alone.json"));
   EXPECT_TRUE(nlohmann::json::parse(read_file(dir / "alone.json")).at("recognised").get<bool>());
   for (size_t i = 0; i < 3; ++i) {
-    auto single = run_cli("animate " + shell_quoted(dir / "voice" / ("u" + std::to_string(i) + speech[i].audio.extension().string())) +
-                          " --text-file " + shell_quoted(dir / "voice" / ("u" + std::to_string(i) + ".txt")) + " -o " + shell_quoted(dir / "single.json"));
+    auto single =
+        run_cli("animate " + shell_quoted(dir / "voice" / ("u" + std::to_string(i) + speech[i].audio.extension().string())) +
+                " --text-file " + shell_quoted(dir / "voice" / ("u" + std::to_string(i) + ".txt")) + " -o " +
+                shell_quoted(dir / "single.json"));
     ASSERT_EQ(single.exit_code, 0) << single.err;
     EXPECT_EQ(read_file(dir / "anim" / ("u" + std::to_string(i) + ".json")), read_file(dir / "single.json")) << i;
   }
@@ -389,9 +402,10 @@ TEST(Batch, NarrowBandAudioWithoutTextWarnsAsAnimateDoes) {
   TempDir dir;
   std::filesystem::create_directories(dir / "voice");
   std::filesystem::copy_file(example, dir / "voice" / "wide.wav");
-  ASSERT_EQ(testing::run_shell("sox " + shell_quoted(example) + " -r 8000 " + shell_quoted(dir / "voice" / "narrow.wav")).exit_code, 0);
+  ASSERT_EQ(
+      testing::run_shell("sox " + shell_quoted(example) + " -r 8000 " + shell_quoted(dir / "voice" / "narrow.wav")).exit_code, 0);
   auto run = testing::run_shell("cd " + shell_quoted(dir.path()) + " && '" + VOCALIP_CLI_PATH +
-                                 "' batch voice --output-dir anim --progress json </dev/null");
+                                "' batch voice --output-dir anim --progress json </dev/null");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   std::map<std::string, nlohmann::json> done;
   const auto by_kind = events(run.err);
@@ -407,6 +421,32 @@ TEST(Batch, NarrowBandAudioWithoutTextWarnsAsAnimateDoes) {
     ASSERT_EQ(alone.exit_code, 0) << alone.err;
     EXPECT_EQ(read_file(dir / "anim" / (std::string(name) + ".json")), read_file(dir / (std::string(name) + ".json"))) << name;
   }
+}
+
+// A line made by an earlier build must not be taken for one of this build's: batch hashes kBatchVersion, and this
+// pins that version to what `animate` writes for the bundled example, with its transcript and without (the weights
+// to 3 decimals, so that the last bits of the maths library do not count). When it fails, the outputs have changed:
+// raise the revision in kBatchVersion (src/batch/batch_line.h) and pin the new pair here.
+TEST(Batch, TheVersionInTheHashesFollowsAnimatesOutput) {
+  const std::filesystem::path example = std::filesystem::path(VOCALIP_BUILD_DIR) / "examples/hello.wav";
+  const std::filesystem::path text = std::filesystem::path(VOCALIP_SOURCE_DIR) / "examples/hello.txt";
+  std::string rounded;
+  for (const std::string& transcript : {" --text-file " + text.string(), std::string()}) {
+    const testing::CommandResult result = run_cli("animate " + example.string() + transcript + " -q -o -");
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const nlohmann::json doc = nlohmann::json::parse(result.out);
+    for (const auto& [target, weights] : doc.at("weights").items()) {
+      rounded += target;
+      for (double w : weights) rounded += " " + std::to_string(std::lround(w * 1000));
+    }
+  }
+  std::uint64_t digest = 14695981039346656037ull;  // FNV-1a
+  for (unsigned char c : rounded) digest = (digest ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(digest));
+  EXPECT_EQ(std::string(kBatchVersion) + " " + hex, "vocalip 0.1.0, outputs 2 c334e2f47a29b007")
+      << "animate's output has changed: raise the revision in kBatchVersion (src/batch/batch_line.h), so that batch "
+         "re-runs the lines it made before, and pin the new pair here";
 }
 
 }  // namespace

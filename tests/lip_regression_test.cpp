@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <sstream>
 
 #include "align/aligner.h"
 #include "align/phone_loop.h"
@@ -16,6 +18,7 @@
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
 #include "test_support.h"
+#include "text/english.h"
 #include "training/grid_corpus.h"
 #include "training/lip_regression_training.h"
 
@@ -273,6 +276,51 @@ TEST(PhoneLoop, OnRealSpeechTheVowelsAreWhereTheAlignmentHasThem) {
   // On these 12: 77.5 % of the aligned vowel frames are vowels, 5.5 % of the others (PocketSphinx's: 81.8 % found).
   EXPECT_GT(double(found) / vowel_frames, 0.7);
   EXPECT_LT(double(false_vowels) / other_frames, 0.15);
+}
+
+// With a transcript, the regressed lips mixed into the units' (SynthesisOptions::transcript_regression_weight) follow
+// measured lips of speech unlike GRID's more closely than the units alone: MOCHA-TIMIT fsew0_001, a British woman's
+// "This was easy for us." with EMA-measured lip aperture (r on the speech frames: units alone 0.24, mixed 0.53;
+// bench/mocha_lips.py, and bench/synthesis_accuracy --voice-only per held-out GRID speaker). A Japanese timeline
+// ignores the posteriors.
+TEST(LipRegression, WithATranscriptTheVoicesShareBringsTheLipsCloserToMeasuredOnes) {
+  VOCALIP_REQUIRE_SHARED_DATA("mocha-timit-fsew0_001/fsew0_001_lips_DERIVED.csv");
+  const auto mocha = testing::shared_data() / "mocha-timit-fsew0_001";
+  const Audio audio = load_audio(mocha / "fsew0_001.wav");
+  const Timeline timeline = Aligner().align(audio, EnglishFrontEnd().read("This was easy for us."));
+  const FramePosteriors posteriors = PhonePosteriorScorer().score(audio);
+  SynthesisOptions alone;
+  alone.transcript_regression_weight = 0;
+  alone.posteriors = &posteriors;
+  SynthesisOptions with = alone;
+  with.transcript_regression_weight = kTranscriptRegressionWeight;
+  const LipTrajectory units = synthesize(timeline, default_model(), alone).motion.trajectory,
+                      mixed = synthesize(timeline, default_model(), with).motion.trajectory;
+  std::vector<double> measured, from_units, from_mixed;
+  std::istringstream csv(testing::read_file(mocha / "fsew0_001_lips_DERIVED.csv"));
+  for (std::string line; std::getline(csv, line);) {
+    if (line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) continue;  // the comment and the header
+    std::vector<double> fields;
+    std::istringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(std::stod(field));
+    ASSERT_EQ(fields.size(), 8u) << line;
+    const double t = fields[0];
+    if (t < 0.25 || t > 1.77) continue;  // the labels' speech (fsew0_001.lab)
+    measured.push_back(fields[7]);       // aperture_mm
+    from_units.push_back(units.at(t).height);
+    from_mixed.push_back(mixed.at(t).height);
+  }
+  ASSERT_GT(measured.size(), 500u);
+  const double r_units = testing::correlation(measured, from_units), r_mixed = testing::correlation(measured, from_mixed);
+  EXPECT_GT(r_mixed, r_units + 0.1) << r_units << " " << r_mixed;
+
+  Timeline japanese;
+  japanese.language = Language::Japanese;
+  japanese.segments = {{0, 0.2, "sil", ""}, {0.2, 0.5, "a", ""}, {0.5, 0.7, "sil", ""}};
+  SynthesisOptions with_posteriors;
+  with_posteriors.posteriors = &posteriors;
+  EXPECT_EQ(synthesize(japanese, default_model(), with_posteriors).weights.weights,
+            synthesize(japanese, default_model()).weights.weights);
 }
 
 }  // namespace

@@ -64,4 +64,9 @@ FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale) {
   return out;
 }
 
+std::optional<FramePosteriors> transcript_lip_posteriors(const Audio& audio, Language language, PhonePosteriorScorer* scorer) {
+  if (language != Language::English || audio.samples.empty()) return std::nullopt;
+  return scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
+}
+
 }  // namespace vocalip

@@ -5,6 +5,7 @@
 // the lips from the voice alone (synth/lip_regression.h). Each stretch of at most kPosteriorStretchSeconds is
 // scored with its own cepstral mean, as the model was trained on utterances.
 #include <memory>
+#include <optional>
 
 #include "align/aligner.h"
 #include "audio/audio.h"
@@ -31,5 +32,11 @@ class PhonePosteriorScorer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The posteriors that synthesis regresses lips from beside a transcript's phones (SynthesisOptions::posteriors,
+// transcript_regression_weight): English audio only (the regression is learnt on English); none for Japanese or
+// empty audio. scorer: one to reuse (null: a new one). Throws Error as the scorer's constructor does.
+std::optional<FramePosteriors> transcript_lip_posteriors(const Audio& audio, Language language,
+                                                         PhonePosteriorScorer* scorer = nullptr);
 
 }  // namespace vocalip

@@ -6,7 +6,8 @@
 
 namespace vocalip {
 
-VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool for_synthesis, const Progress& progress) {
+VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool for_synthesis, const Progress& progress,
+                                  PhonePosteriorScorer* scorer) {
   std::optional<Audio> resampled;
   if (input.sample_rate != kAlignSampleRate && !input.samples.empty())
     resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
@@ -14,7 +15,7 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
   VoiceOnlyPhones out;
   if (for_synthesis && language == Language::English) {
     // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
-    out.posteriors = PhonePosteriorScorer().score(audio);
+    out.posteriors = scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
     out.timeline = phone_loop_timeline(*out.posteriors, input.duration());
   } else {
     out.timeline = recognise_phones(audio, {}, progress, language);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "align/aligner.h"
+#include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "core/frame_posteriors.h"
 #include "core/timeline.h"
@@ -18,7 +19,8 @@ struct VoiceOnlyPhones {
   std::optional<FramePosteriors> posteriors;
 };
 
-// Throws Error as recognise_phones does.
-VoiceOnlyPhones voice_only_phones(const Audio& audio, Language language, bool for_synthesis, const Progress& progress = {});
+// scorer: one to reuse for the posteriors (null: a new one). Throws Error as recognise_phones does.
+VoiceOnlyPhones voice_only_phones(const Audio& audio, Language language, bool for_synthesis, const Progress& progress = {},
+                                  PhonePosteriorScorer* scorer = nullptr);
 
 }  // namespace vocalip

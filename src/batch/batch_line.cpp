@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "align/voice_only_phones.h"
 #include "audio/audio.h"
@@ -68,7 +69,7 @@ const JapaneseFrontEnd& BatchResources::japanese() const {
 }
 
 namespace {
-// posteriors: of recognised English (synth/lip_regression.h), else null.
+// posteriors: of English audio (synth/lip_regression.h), else null.
 Animation animation_of(Timeline timeline, double duration, const BatchResources& resources,
                        const FramePosteriors* posteriors = nullptr) {
   SynthesisOptions synthesis;
@@ -96,21 +97,25 @@ std::string line_content_hash(const BatchLine& line, const BatchResources& resou
   return hash.hex();
 }
 
-std::string animate_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
-                         std::string* warning) {
+std::string animate_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker, std::string* warning) {
+  auto scorer = [&worker](Language language) {  // English audio's posteriors, with or without a transcript
+    if (language == Language::English && !worker.scorer) worker.scorer = std::make_unique<PhonePosteriorScorer>();
+    return worker.scorer.get();
+  };
   ExportFormat format = export_format_for(line.output, line.format);
   ExportOptions export_options;
   if (!line.audio.empty()) export_options.sound_file = std::filesystem::absolute(line.audio).string();
 
   std::string text = line_text(line);
   Timeline timeline;
+  std::optional<FramePosteriors> posteriors;
   double duration = 0;
   if (!line.audio.empty() && line.text.empty() && line.text_file.empty()) {
     Audio audio = load_audio(line.audio);
     duration = audio.duration();
     // Without text there is no script to tell the language by: auto recognises English phones.
     const Language language = choose_language(line.lang, "");
-    VoiceOnlyPhones phones = voice_only_phones(audio, language, true);  // as `vocalip animate AUDIO`
+    VoiceOnlyPhones phones = voice_only_phones(audio, language, true, {}, scorer(language));  // as `vocalip animate AUDIO`
     if (warning && phones.timeline.low_confidence) *warning = kNarrowBandWarning;
     return export_bytes(
         animation_of(std::move(phones.timeline), duration, resources, phones.posteriors ? &*phones.posteriors : nullptr), format,
@@ -124,12 +129,14 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
   } else {
     Audio audio = load_audio(line.audio);
     duration = audio.duration();
-    if (!aligner) aligner = std::make_unique<Aligner>();
-    timeline = aligner->align(audio, transcript);
+    if (!worker.aligner) worker.aligner = std::make_unique<Aligner>();
+    timeline = worker.aligner->align(audio, transcript);
+    posteriors = transcript_lip_posteriors(audio, language, scorer(language));  // as `vocalip animate AUDIO --text ...`
   }
   if (warning && timeline.low_confidence) *warning = "the audio matches the transcript poorly";
 
-  return export_bytes(animation_of(std::move(timeline), duration, resources), format, export_options);
+  return export_bytes(animation_of(std::move(timeline), duration, resources, posteriors ? &*posteriors : nullptr), format,
+                      export_options);
 }
 
 std::filesystem::path hash_file_of(const std::filesystem::path& output) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "align/aligner.h"
+#include "align/phone_posteriors.h"
 #include "batch/manifest.h"
 #include "model/unit_model.h"
 #include "text/english.h"
@@ -12,7 +13,10 @@
 
 namespace vocalip {
 
-inline constexpr const char* kBatchVersion = "vocalip 0.1.0";  // in every hash: a new version re-runs all lines
+// In every hash: a new version re-runs all lines. It has a revision of the outputs beside the release, since
+// synthesis improves between releases; tests/batch_test.cpp pins it to a digest of `animate`'s output on the bundled
+// example, so that a change to the output fails that test until the revision here is raised.
+inline constexpr const char* kBatchVersion = "vocalip 0.1.0, outputs 2";
 
 // What every worker shares: loaded once, only read afterwards.
 class BatchResources {
@@ -41,11 +45,17 @@ class BatchResources {
 // text file cannot be read.
 std::string line_content_hash(const BatchLine& line, const BatchResources& resources);
 
-// The output file's contents, exactly as `vocalip animate` writes them for the same inputs. aligner: this
-// thread's own (Aligner is not thread-safe); made on first need, so text-only batches never load it.
+// A worker thread's own acoustic models (neither is thread-safe), each made on first need, so that text-only batches
+// never load them.
+struct LineWorker {
+  std::unique_ptr<Aligner> aligner;
+  std::unique_ptr<PhonePosteriorScorer> scorer;
+};
+
+// The output file's contents, exactly as `vocalip animate` writes them for the same inputs, with the worker's models.
 // warning is set (one line) where `vocalip animate` warns: the audio matches the transcript poorly, or, without a
 // transcript, it is narrow band. Throws Error with a one-line reason.
-std::string animate_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
+std::string animate_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker,
                          std::string* warning = nullptr);
 
 // The sidecar that records the hash an output was made from: <output>.vocalip-hash.

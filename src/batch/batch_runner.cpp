@@ -47,8 +47,7 @@ void remove_stale_temporary_files(const Manifest& manifest) {
 
 }  // namespace
 
-LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner,
-                           bool force) {
+LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker, bool force) {
   auto start = std::chrono::steady_clock::now();
   LineOutcome outcome;
   outcome.line_number = line.line_number;
@@ -59,7 +58,7 @@ LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resource
     if (!force && stored_hash(line.output) == hash) {
       outcome.status = LineOutcome::Status::Skipped;
     } else {
-      std::string contents = animate_line(line, resources, aligner, &outcome.warning);
+      std::string contents = animate_line(line, resources, worker, &outcome.warning);
       write_file_atomically(line.output, contents);
       write_file_atomically(hash_file_of(line.output), hash + "\n");
       outcome.status = LineOutcome::Status::Done;
@@ -99,9 +98,9 @@ BatchSummary run_batch(const Manifest& manifest, const BatchResources& resources
   remove_stale_temporary_files(manifest);
   std::atomic<size_t> next{0};
   auto work = [&] {
-    std::unique_ptr<Aligner> aligner;  // this thread's own
+    LineWorker worker;  // this thread's own
     for (size_t i = next++; i < manifest.lines.size(); i = next++)
-      report(run_batch_line(manifest.lines[i], resources, aligner, options.force));
+      report(run_batch_line(manifest.lines[i], resources, worker, options.force));
   };
   size_t jobs = std::clamp<size_t>(size_t(std::max(options.jobs, 1)), 1, std::max<size_t>(manifest.lines.size(), 1));
   std::vector<std::jthread> workers;

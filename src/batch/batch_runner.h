@@ -40,8 +40,8 @@ struct BatchSummary {
 BatchSummary run_batch(const Manifest& manifest, const BatchResources& resources, const BatchRunOptions& options,
                        const std::function<void(const LineOutcome&)>& on_line = {});
 
-// One line with this thread's aligner: skipped if its output exists and its sidecar holds the same hash (unless
+// One line with this thread's worker (batch_line.h): skipped if its output exists and its sidecar holds the same hash (unless
 // force), else animated and written. Never throws: a failure is an outcome.
-LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resources, std::unique_ptr<Aligner>& aligner, bool force);
+LineOutcome run_batch_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker, bool force);
 
 }  // namespace vocalip

@@ -19,13 +19,13 @@
 namespace vocalip {
 
 struct BatchLine {
-  int line_number = 0;               // the manifest line it starts on (folder form: position in name order)
-  std::filesystem::path audio;       // empty: timed from the text alone
-  std::string text;                  // the transcript, or empty with text_file
-  std::filesystem::path text_file;   // UTF-8 transcript file, or empty with text
-  std::string lang = "auto";         // en, ja or auto
+  int line_number = 0;              // the manifest line it starts on (folder form: position in name order)
+  std::filesystem::path audio;      // empty: timed from the text alone
+  std::string text;                 // the transcript, or empty with text_file
+  std::filesystem::path text_file;  // UTF-8 transcript file, or empty with text
+  std::string lang = "auto";        // en, ja or auto
   std::filesystem::path output;
-  std::string format;                // export format name; empty: by the output's extension
+  std::string format;  // export format name; empty: by the output's extension
 };
 
 struct InvalidLine {

@@ -45,7 +45,7 @@ void add_utterance_options(CLI::App& command, UtteranceInput& input, bool with_l
 struct Utterance {
   Timeline timeline;
   double duration = 0;  // seconds: the audio's length, else the timeline's end
-  // English recognised from the voice alone: the phone posteriors that synthesis regresses the lips from.
+  // English audio (recognised, or aligned when for_synthesis): the phone posteriors that synthesis regresses lips from.
   std::optional<FramePosteriors> posteriors;
   // The synthesis options of the utterance: posteriors, if any, and fps.
   SynthesisOptions synthesis(double fps) const;
@@ -54,7 +54,8 @@ struct Utterance {
 // The phone timeline of the utterance: read from --labels, aligned to the audio, or timed from the text alone.
 // Shows progress on stderr for long audio and warns when the audio matches the text poorly (unless quiet).
 // audio: the utterance's audio when it does not come from the file input.audio (a video's sound track).
-// for_synthesis: recognised English is then the phones of a loop over the phone posteriors, which synthesis regresses
+// for_synthesis: English audio gets its phone posteriors (synthesis regresses lips from them: all of the lips without a
+// transcript, a share with one), and recognised English is the phones of a loop over them, which synthesis regresses
 // the lips from (align/phone_loop.h); otherwise PocketSphinx's phone decoding (align/phone_recognition.h).
 Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio = std::nullopt, bool for_synthesis = true);
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "align/aligner.h"
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "align/voice_only_phones.h"
 #include "audio/audio.h"
@@ -147,6 +148,7 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     ProgressLine progress("aligning", input, audio->duration() > kProgressFromSeconds);
     utterance.timeline = Aligner().align(*audio, transcript, std::ref(progress));
   }
+  if (for_synthesis) utterance.posteriors = transcript_lip_posteriors(*audio, transcript.language);
   if (utterance.timeline.low_confidence && !input.quiet) {
     std::ostringstream warning;
     warning << "the audio matches the transcript poorly (confidence " << utterance.timeline.confidence

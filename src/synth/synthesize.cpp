@@ -44,11 +44,10 @@ bool at_rest(const Timeline& timeline) {
 }
 
 // The regressed lips (at kLipMotionRate, as the expected ones), weighted against `expected` (empty at weight 1).
-RegressedLips mixed_with_regression(const LipTrajectory& expected, const SynthesisOptions& options, double duration) {
+RegressedLips mixed_with_regression(const LipTrajectory& expected, const SynthesisOptions& options, double w, double duration) {
   const LipRegression& regression = options.regression ? *options.regression : default_lip_regression();
   if (regression.classes.empty()) throw Error("this build has no lip regression for lips from the voice alone");
   RegressedLips out = regress_lips(*options.posteriors, regression, duration);
-  const double w = options.regression_weight;
   std::vector<LipSample>& lips = out.lips.samples;
   if (w < 1)
     for (size_t i = 0; i < lips.size(); ++i) {
@@ -85,6 +84,8 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   const bool regressed = recognised_english && options.posteriors;
   if (regressed && !(options.regression_weight >= 0 && options.regression_weight <= 1))
     throw Error("internal: regression_weight must be within [0, 1]");
+  if (!(options.transcript_regression_weight >= 0 && options.transcript_regression_weight <= 1))
+    throw Error("internal: transcript_regression_weight must be within [0, 1]");
   if (regressed) check_timeline(timeline);  // lip motion checks it on the other paths
 
   if (regressed && options.regression_weight == 1)
@@ -99,9 +100,12 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   Timeline blend_timeline;
   const double duration = timeline.segments.back().end;
   if (regressed) {
-    RegressedLips regressed_lips = mixed_with_regression(result.motion.trajectory, options, duration);
+    RegressedLips regressed_lips = mixed_with_regression(result.motion.trajectory, options, options.regression_weight, duration);
     blend_timeline = with_regressed_closures(timeline, regressed_lips, options.regressed_closure_threshold);
     result.motion.trajectory = std::move(regressed_lips.lips);
+  } else if (options.posteriors && options.transcript_regression_weight > 0 && timeline.language == Language::English) {
+    result.motion.trajectory =
+        mixed_with_regression(result.motion.trajectory, options, options.transcript_regression_weight, duration).lips;
   }
   BlendFit fit = fit_blend_weights(result.motion.trajectory, blend_segments(regressed ? blend_timeline : timeline, model),
                                    result.targets, options.fps, duration, options.blend);

@@ -19,6 +19,13 @@ namespace vocalip {
 inline constexpr double kMinFps = 1;
 inline constexpr double kMaxFps = 240;
 
+// The units say how lips move through the phones; the voice says something of how this speaker moved them. Chosen
+// on the GRID validation folds (bench/synthesis_accuracy --voice-only, "with the transcript, regressed lips mixed
+// in", pooled speech height r traj / shown): 0 (units alone) 0.743 / 0.726, 0.2 0.760 / 0.737, 0.3 0.763 / 0.738,
+// 0.4 0.763 / 0.737, 0.5 0.758 / 0.733, 0.7 0.737 / 0.717; s3 left out 0.640 -> 0.710, s1's held-out sentences
+// 0.819 -> 0.822.
+inline constexpr double kTranscriptRegressionWeight = 0.3;
+
 struct SynthesisOptions {
   double fps = 30;  // output frame rate, kMinFps .. kMaxFps
   LipMotionOptions motion;
@@ -39,6 +46,9 @@ struct SynthesisOptions {
   const FramePosteriors* posteriors = nullptr;
   const LipRegression* regression = nullptr;
   double regression_weight = 1;
+  // English with a transcript (a timeline not recognised) and posteriors: the share of the regressed lips mixed into
+  // the unit-selected ones (0: posteriors unused). The transcript's bilabials close the mouth; none are added.
+  double transcript_regression_weight = kTranscriptRegressionWeight;
   // Peaks of the regression's "closed" above this become bilabials for the blend fit (synth/lip_regression.h).
   double regressed_closure_threshold = kRegressedClosureThreshold;
 };
