@@ -28,7 +28,8 @@
 // Methods: this method, as `vocalip animate AUDIO --text ...` makes it: the units, and kTranscriptRegressionWeight of
 // the lips regressed from the phone posteriors of the utterance's audio (synth/lip_regression.h; each fold's regression
 // learnt from the training utterances without its left-out speaker, the default model's and the adapted models' from
-// all of them; --set transcript_regression_weight=W tries another share); the two baselines (timing only: hold targets with
+// all of them; --set transcript_regression_weight=W tries another share, --set transcript_features=1 or 2 a regression
+// on the aligned phones instead or as well); the two baselines (timing only: hold targets with
 // linear ramps; Gaussian interpolation), with the same model's target shapes; "one-speaker model": this method with a model
 // trained on s1's training sentences alone (the recipe before issue 11, with this trainer); --compare-model FILE adds this method
 // with any model file (an earlier default: `git show REV:data/model/default.vocalip > old.vocalip`); and ablations, the first of
@@ -138,8 +139,47 @@ std::string fixed(double v, int digits) {
 struct RegressionChoice {
   double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost,
          transcript_weight = kTranscriptRegressionWeight;
+  // With a transcript, the regression's features: 0 the posteriors (as animate), 1 the aligned phones, 2 both (an
+  // experiment: one class per phone, 1 for the aligned phone at the frame).
+  int transcript_features = 0;
   int reach = kRegressionReachFrames, step = kRegressionStepFrames;
 };
+
+// The aligned phones as "posteriors" at the posteriors' frame times: 1 for the phone the frame lies in (--set
+// transcript_features).
+FramePosteriors aligned_one_hot(const Timeline& timeline, const FramePosteriors& like) {
+  FramePosteriors out;
+  out.first_frame_time = like.first_frame_time, out.frame_seconds = like.frame_seconds;
+  out.classes.push_back(std::string("aligned ") + kPause);
+  for (const PhoneInfo& p : phone_set(Language::English).phones())
+    if (p.name != kPause) out.classes.push_back("aligned " + p.name);
+  std::map<std::string, size_t> index;
+  for (size_t c = 0; c < out.classes.size(); ++c) index[out.classes[c]] = c;
+  size_t s = 0;
+  for (size_t f = 0; f < like.frames(); ++f) {
+    const double t = like.first_frame_time + double(f) * like.frame_seconds;
+    while (s + 1 < timeline.segments.size() && timeline.segments[s].end <= t) ++s;
+    std::vector<float> row(out.classes.size(), 0.0f);
+    auto found = index.find("aligned " + timeline.segments[s].phone);
+    row[found != index.end() ? found->second : 0] = 1;
+    out.values.insert(out.values.end(), row.begin(), row.end());
+  }
+  return out;
+}
+
+FramePosteriors transcript_features(const Timeline& timeline, const FramePosteriors& posteriors, int kind) {
+  if (kind == 0) return posteriors;
+  const FramePosteriors one_hot = aligned_one_hot(timeline, posteriors);
+  if (kind == 1) return one_hot;
+  FramePosteriors out = posteriors;
+  out.classes.insert(out.classes.end(), one_hot.classes.begin(), one_hot.classes.end());
+  out.values.clear();
+  for (size_t f = 0; f < posteriors.frames(); ++f) {
+    out.values.insert(out.values.end(), posteriors.frame(f), posteriors.frame(f) + posteriors.classes.size());
+    out.values.insert(out.values.end(), one_hot.frame(f), one_hot.frame(f) + one_hot.classes.size());
+  }
+  return out;
+}
 
 void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, RegressionChoice& regression,
                 const std::string& assignment) {
@@ -193,6 +233,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.weight = value;
   else if (name == "transcript_regression_weight")
     regression.transcript_weight = value;
+  else if (name == "transcript_features")
+    regression.transcript_features = static_cast<int>(value);
   else if (name == "regression_reach")
     regression.reach = static_cast<int>(value);
   else if (name == "regression_step")
@@ -389,6 +431,26 @@ int main(int argc, char** argv) {
       auto found = regression_of.find(&m);
       return found != regression_of.end() ? &found->second : &regression_of.at(&model);
     };
+    // --set transcript_features: the regression with a transcript learns from other features.
+    std::map<const UnitModel*, LipRegression> transcript_regression_of = regression_of;
+    if (regression_choice.transcript_features != 0) {
+      std::map<std::string, LipRegressionSums> sums;
+      for (const TrainingUtterance& u : training) {
+        if (u.timeline.low_confidence) continue;
+        const FramePosteriors p = transcript_features(
+            u.timeline,
+            scorer.score(load_audio(grid / u.speaker / "audio" / (u.id + ".flac")), regression_choice.posterior_scale),
+            regression_choice.transcript_features);
+        auto speaker = std::find_if(model.speakers.begin(), model.speakers.end(),
+                                    [&](const SpeakerModel& m) { return m.name == u.speaker; });
+        sums.try_emplace(u.speaker, lip_regression_layout(p.classes, regression_choice.reach, regression_choice.step))
+            .first->second.add(u, *speaker, p);
+      }
+      transcript_regression_of[&model] = lip_regression_without(sums, "", regression_choice.ridge);
+      for (const auto& [speaker, fold_model] : fold_models)
+        transcript_regression_of[fold_model.get()] = lip_regression_without(sums, speaker, regression_choice.ridge);
+    }
+    std::map<const Timeline*, FramePosteriors> transcript_features_of;
     std::map<std::filesystem::path, FramePosteriors> posteriors_by_audio;
     std::map<const Timeline*, const FramePosteriors*> posteriors_of;
     for (const Set& set : sets)
@@ -398,11 +460,19 @@ int main(int argc, char** argv) {
           it->second = scorer.score(u.audio.extension() == ".mpg" ? extract_audio(u.audio) : load_audio(u.audio),
                                     regression_choice.posterior_scale);
         posteriors_of[&u.data.timeline] = &it->second;
+        if (regression_choice.transcript_features != 0)
+          transcript_features_of[&u.data.timeline] =
+              transcript_features(u.data.timeline, it->second, regression_choice.transcript_features);
       }
     // "this method" is `animate` with the transcript: the units, and a share of the lips regressed from the voice.
     auto with_voice = [&](const Timeline& t, const UnitModel& m, SynthesisOptions options) {
       options.posteriors = posteriors_of.at(&t);
       options.regression = regression_for(m);
+      if (regression_choice.transcript_features != 0) {
+        options.posteriors = &transcript_features_of.at(&t);
+        auto found = transcript_regression_of.find(&m);
+        options.regression = &(found != transcript_regression_of.end() ? found->second : transcript_regression_of.at(&model));
+      }
       options.transcript_regression_weight = regression_choice.transcript_weight;
       return from_synthesis(t, m, options);
     };
