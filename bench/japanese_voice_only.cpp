@@ -1,20 +1,25 @@
 // Japanese lip sync from the voice alone against the same with the transcript (issue 12): one table, one run.
 //
-//   japanese_voice_only [--ja-speech DIR]
+//   japanese_voice_only [--ja-speech DIR] [--classes FILE] [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]
+//
+// --classes and --decoder try another class table or decoder parameters; --classes-only skips the other methods.
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
 // transcript, then synthesis with the built-in model at 30 fps); it is compared with `vocalip animate AUDIO`
 // without the text, recognising English phones with the en-us phone model (what it did before --lang ja took
-// effect without text) and Japanese ones (`--lang ja`), and with `vocalip stream --lang ja` without the text (100 ms
-// pieces, the default look-ahead of 150 ms). Per utterance and pooled over all:
+// effect without text), Japanese ones with PocketSphinx's phone search over English phones (`--lang ja` before issue
+// 12's classes), Japanese phone classes decoded from the phone posteriors (align/japanese_phone_decoder.h, what
+// `animate --lang ja` does now), and with `vocalip stream --lang ja` without the text (100 ms pieces, the default
+// look-ahead of 150 ms; the same classes, live: align/streaming_japanese_decoder.h). Per utterance and pooled over all:
 // - vowel: on speech frames (where the reference's weights are not at rest: some weight above kRest), the share
 //   where the frame's dominant vowel (the largest weight, or rest if none is above kRest) is the reference's;
 // - r: Pearson r of the weights, all five vowels' pooled, over the speech frames;
 // - closed: the share of the transcript's m/b/p (and my/by/py) where the voice-only mouth is shut on a rig
 //   (the height its weights show, sum K_n w_n, at most kRigClosedHeight: every vowel weight near 0, as
 //   bench/synthesis_accuracy.cpp's "closure on a rig") within kClosureToleranceSeconds of the phone.
-// And the voice-only recognition's real-time factor (its CPU time: one core, whatever else runs).
+// And each Japanese recognition's real-time factor (its CPU time: one core, whatever else runs), and the live
+// stream's CPU per second of audio and its slowest 100 ms piece.
 // ../shared/data/ja-eval is never read.
 #include <algorithm>
 #include <cmath>
@@ -23,10 +28,13 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "align/aligner.h"
+#include "align/japanese_phone_decoder.h"
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "core/error.h"
@@ -86,7 +94,11 @@ Estimate offline(const Timeline& timeline, const UnitModel& model) {
   return {std::move(result.weights), std::move(result.reproduction)};
 }
 
-Estimate live(const Audio& audio, const UnitModel& model) {
+struct LiveCost {
+  double seconds = 0, slowest_piece = 0;
+};
+
+Estimate live(const Audio& audio, const UnitModel& model, LiveCost& cost) {
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
@@ -99,8 +111,16 @@ Estimate live(const Audio& audio, const UnitModel& model) {
       for (size_t n = 0; n < f.weights.size(); ++n) e.weights.weights[n].push_back(f.weights[n]);
   };
   constexpr size_t kPiece = kAlignSampleRate / 10;
-  for (size_t i = 0; i < pcm.size(); i += kPiece) add(sync.push(std::span(pcm).subspan(i, std::min(kPiece, pcm.size() - i))));
-  add(sync.finish());
+  auto timed = [&cost](auto&& step) {
+    const std::clock_t start = std::clock();
+    auto frames = step();
+    const double seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+    cost.seconds += seconds, cost.slowest_piece = std::max(cost.slowest_piece, seconds);
+    return frames;
+  };
+  for (size_t i = 0; i < pcm.size(); i += kPiece)
+    add(timed([&] { return sync.push(std::span(pcm).subspan(i, std::min(kPiece, pcm.size() - i))); }));
+  add(timed([&] { return sync.finish(); }));
   e.shown = reproduce_lips(e.weights, vowel_blend_targets(model));
   return e;
 }
@@ -145,12 +165,13 @@ std::string fixed(double v) {
   return buffer;
 }
 
-// One row: the English-recognition, Japanese and Japanese live scores.
-void print_row(const std::string& name, double seconds, const Scores (&s)[3]) {
-  std::printf("| %s | %.1f | %zu |", name.c_str(), seconds, s[0].speech_frames);
+constexpr int kMethods = 4;  // English phones, ja PocketSphinx, ja classes, ja live
+
+void print_row(const std::string& name, double seconds, const Scores (&s)[kMethods]) {
+  std::printf("| %s | %.1f | %zu |", name.c_str(), seconds, s[2].speech_frames);
   for (const Scores& x : s) std::printf(" %s |", percent(x.vowel_agrees, x.speech_frames).c_str());
   for (const Scores& x : s) std::printf(" %s |", fixed(x.weights.r()).c_str());
-  std::printf(" %zu |", s[0].bilabials);
+  std::printf(" %zu |", s[2].bilabials);
   for (const Scores& x : s) std::printf(" %s |", percent(x.closed, x.bilabials).c_str());
   std::printf("\n");
 }
@@ -165,55 +186,90 @@ std::vector<std::filesystem::path> utterances(const std::filesystem::path& dir) 
   return out;
 }
 
-int run(const std::filesystem::path& dir) {
+struct Settings {
+  std::filesystem::path dir = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "ja-speech";
+  std::optional<JapanesePhoneClasses> classes;
+  JapaneseDecoderOptions decoder;
+  bool classes_only = false;
+};
+
+int run(const Settings& settings) {
+  const std::filesystem::path& dir = settings.dir;
+  const JapanesePhoneClasses& classes = settings.classes ? *settings.classes : default_japanese_phone_classes();
   const std::vector<std::filesystem::path> files = utterances(dir);
   if (files.empty()) throw Error("no .flac with its .txt under " + dir.string());
   JapaneseFrontEnd front_end;
   Aligner aligner;
   const UnitModel& model = default_model();
-  Scores all[3];
-  double audio_seconds = 0, recognition_seconds = 0;
+  PhonePosteriorScorer scorer;
+  Scores all[kMethods];
+  double audio_seconds = 0, recognition_seconds = 0, classes_seconds = 0;
+  LiveCost live_cost;
   std::printf(
-      "| utterance | s | speech frames | vowel: en-us LM | ja | ja live | r: en-us LM | ja | ja live | m/b/p | closed: en-us LM "
-      "| ja "
-      "| ja live |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| utterance | s | speech frames | vowel: en-us LM | ja PocketSphinx | ja classes | ja classes live | r: en-us LM | "
+      "ja PS | ja classes | ja classes live | m/b/p | closed: en-us LM | ja PS | ja classes | ja classes live |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::filesystem::path& file : files) {
     const Audio audio = load_audio(file);
     const std::string text =
         limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
     const Timeline aligned = aligner.align(audio, front_end.read(text));
     const SynthesisResult reference = synthesize(aligned, model);
-    const Estimate english = offline(recognise_phones(audio), model);
-    const std::clock_t start = std::clock();
-    const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
-    recognition_seconds += double(std::clock() - start) / CLOCKS_PER_SEC;
+    Scores scores[kMethods];
+    if (!settings.classes_only) {
+      scores[0] = score(aligned, reference, offline(recognise_phones(audio), model));
+      const std::clock_t start = std::clock();
+      const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
+      recognition_seconds += double(std::clock() - start) / CLOCKS_PER_SEC;
+      scores[1] = score(aligned, reference, offline(recognised, model));
+      scores[3] = score(aligned, reference, live(audio, model, live_cost));
+    }
+    const std::clock_t classes_start = std::clock();
+    const Timeline decoded = decode_japanese_phones(scorer.score(audio), audio.duration(), classes, settings.decoder);
+    classes_seconds += double(std::clock() - classes_start) / CLOCKS_PER_SEC;
     audio_seconds += audio.duration();
-    const Scores scores[3] = {score(aligned, reference, english), score(aligned, reference, offline(recognised, model)),
-                              score(aligned, reference, live(audio, model))};
+    scores[2] = score(aligned, reference, offline(decoded, model));
     print_row(file.stem().string(), audio.duration(), scores);
-    for (int m = 0; m < 3; ++m) all[m].add(scores[m]);
+    for (int m = 0; m < kMethods; ++m) all[m].add(scores[m]);
   }
   print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all);
-  std::printf("\n--lang ja recognition: real-time factor %.4f (%.1f s of audio)\n", recognition_seconds / audio_seconds,
-              audio_seconds);
+  std::printf(
+      "\nreal-time factor, one core (%.1f s of audio): PocketSphinx's Japanese phone search %.4f, posteriors and the class "
+      "decoder %.4f\n",
+      audio_seconds, recognition_seconds / audio_seconds, classes_seconds / audio_seconds);
+  if (!settings.classes_only)
+    std::printf("live stream (recognition and synthesis): %.4f s of CPU per second of audio, slowest 100 ms piece %.1f ms\n",
+                live_cost.seconds / audio_seconds, 1000 * live_cost.slowest_piece);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::filesystem::path dir = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "ja-speech";
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--ja-speech") == 0 && i + 1 < argc) {
-      dir = argv[++i];
-    } else {
-      std::fprintf(stderr, "usage: %s [--ja-speech DIR]\n", argv[0]);
-      return 2;
-    }
-  }
+  Settings settings;
   try {
-    return run(dir);
+    for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--ja-speech") == 0 && i + 1 < argc) {
+        settings.dir = argv[++i];
+      } else if (std::strcmp(argv[i], "--classes") == 0 && i + 1 < argc) {
+        const std::string path = argv[++i];
+        settings.classes = parse_japanese_phone_classes(limits::read_limited_file(path, 64 << 20, "class table"), path);
+      } else if (std::strcmp(argv[i], "--decoder") == 0 && i + 1 < argc) {
+        JapaneseDecoderOptions& d = settings.decoder;
+        if (std::sscanf(argv[++i], "%lf,%lf,%lf,%d,%lf", &d.score_scale, &d.language_weight, &d.entry_cost, &d.minimum_frames,
+                        &d.bilabial_bonus) < 4)
+          throw Error("--decoder takes SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]");
+      } else if (std::strcmp(argv[i], "--classes-only") == 0) {
+        settings.classes_only = true;
+      } else {
+        std::fprintf(
+            stderr,
+            "usage: %s [--ja-speech DIR] [--classes FILE] [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]\n",
+            argv[0]);
+        return 2;
+      }
+    }
+    return run(settings);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "japanese_voice_only: %s\n", e.what());
     return 1;

@@ -15,3 +15,7 @@ target_compile_options(train_phone_confusion PRIVATE -Wall -Wextra)
 add_executable(train_lip_regression train_lip_regression.cpp)
 target_link_libraries(train_lip_regression PRIVATE vocalip_lib)
 target_compile_options(train_lip_regression PRIVATE -Wall -Wextra)
+
+add_executable(train_ja_phone_classes train_ja_phone_classes.cpp)
+target_link_libraries(train_ja_phone_classes PRIVATE vocalip_lib)
+target_compile_options(train_ja_phone_classes PRIVATE -Wall -Wextra)

@@ -1,8 +1,10 @@
 #include "align/voice_only_phones.h"
 
+#include "align/japanese_phone_decoder.h"
 #include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "core/error.h"
 
 namespace vocalip {
 
@@ -17,6 +19,12 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
     out.posteriors = scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
     out.timeline = phone_loop_timeline(*out.posteriors, input.duration());
+  } else if (language == Language::Japanese) {
+    // Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); the lips come from the
+    // phones, as with a transcript (the English lip regression does not tell Japanese vowels apart).
+    if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
+    out.timeline = decode_japanese_phones(PhonePosteriorScorer().score(audio), input.duration());
+    if (progress) progress(1.0);
   } else {
     out.timeline = recognise_phones(audio, {}, progress, language);
   }

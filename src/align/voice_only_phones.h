@@ -2,7 +2,8 @@
 // The phones of a recording without its transcript, as every voice-only command takes them (`animate`, `render`,
 // `view`, `batch`, `align`): one place, so that `batch` writes what `animate` writes. English for synthesis: the
 // frame-level phone posteriors (kept: the lips are regressed from them) and a loop over them (phone_loop.h);
-// otherwise (Japanese, or the phones alone, as `align` gives them) PocketSphinx's phone decoding (phone_recognition.h).
+// Japanese: Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); English phones alone,
+// as `align` gives them: PocketSphinx's phone decoding (phone_recognition.h).
 // The audio is resampled to 16 kHz once for all of it.
 #include <optional>
 

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "align/streaming_aligner.h"
+#include "align/streaming_japanese_decoder.h"
 #include "align/streaming_recogniser.h"
 #include "phones/phone_set.h"
 
@@ -76,6 +77,9 @@ struct StreamingLipSync::Impl {
     check(options);
     if (transcript) {
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
+    } else if (options.recognised_language == Language::Japanese) {
+      phone_source = std::make_unique<StreamingJapaneseDecoder>(options.aligner);  // as `animate --lang ja`
+      recognised = true;
     } else {
       phone_source = std::make_unique<StreamingRecogniser>(options.aligner, options.recognised_language);
       recognised = true;

@@ -36,6 +36,7 @@ std::filesystem::path find_on_path(const std::string& name) {
 
 struct ResolvedPaths {
   std::filesystem::path program, voice, dictionary;
+  std::vector<std::string> arguments;
 };
 
 ResolvedPaths resolve(const OpenJTalkOptions& options) {
@@ -44,6 +45,7 @@ ResolvedPaths resolve(const OpenJTalkOptions& options) {
   const char* voice = std::getenv("VOCALIP_OPEN_JTALK_VOICE");
   paths.voice = !options.voice.empty() ? options.voice : voice && *voice ? voice : kDefaultVoice;
   paths.dictionary = options.dictionary.empty() ? JapaneseFrontEnd::default_dictionary_dir() : options.dictionary;
+  paths.arguments = options.arguments;
   return paths;
 }
 
@@ -159,6 +161,7 @@ TraceResult run_open_jtalk(std::string_view line, const ResolvedPaths& paths, co
   // generated at 8 kHz with the same 5 ms frame (40 samples) has identical labels in a third of the time.
   if (wav) args.insert(args.end(), {"-ow", wav->string()});
   else args.insert(args.end(), {"-s", "8000", "-p", "40"});
+  args.insert(args.end(), paths.arguments.begin(), paths.arguments.end());
   args.push_back((folder / "text.txt").string());
   int status = run_program(args, folder / "stderr.txt");
   if (status != 0)

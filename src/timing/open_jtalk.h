@@ -9,7 +9,9 @@
 // Open JTalk writes long vowels as two vowels (キョー -> ky o o), calls a pause inside the text "pau"
 // (here: sil) and marks devoiced vowels in upper case (です -> d e s U).
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/timeline.h"
 
@@ -19,6 +21,7 @@ struct OpenJTalkOptions {
   std::filesystem::path program;     // empty: open_jtalk on $PATH
   std::filesystem::path voice;       // empty: $VOCALIP_OPEN_JTALK_VOICE, else Debian's nitech_jp_atr503_m001
   std::filesystem::path dictionary;  // empty: the front end's (JapaneseFrontEnd::default_dictionary_dir())
+  std::vector<std::string> arguments;  // more of Open JTalk's options, e.g. {"-r", "1.1", "-fm", "2", "-a", "0.58"}
 };
 
 // True if the program, the voice and the dictionary are all there.

@@ -1,0 +1,37 @@
+#!/bin/sh
+# Relearns the Japanese phone classes data/recognition/ja_phone_classes.tsv (align/japanese_phone_classes.h): JSUT's
+# sentences (../shared/data/jsut-label-monophone, or $VOCALIP_JSUT_ALIGN; labels only) written back as katakana
+# (scripts/jsut_katakana.py), spoken by Open JTalk at varied speed, pitch and all-pass in a temporary folder, scored
+# into English phone posteriors and learnt from with Open JTalk's own phone timing (tools/train_ja_phone_classes.cpp).
+# Needs open-jtalk, its dictionary and hts-voice-nitech-jp-atr503-m001 (scripts/setup.sh installs them).
+# Deterministic: the same sentences give the same bytes.
+#
+#   scripts/train_ja_phone_classes.sh             write data/recognition/ja_phone_classes.tsv (rebuild vocalip to embed it)
+#   scripts/train_ja_phone_classes.sh --check     relearn into a temporary file and cmp it with the committed table
+#
+# Builds the tool in $VOCALIP_BUILD_DIR (default: build/). Every EVERY-th sentence is spoken (default 2: 2,500).
+set -eu
+repo=$(cd "$(dirname "$0")/.." && pwd)
+build=${VOCALIP_BUILD_DIR:-$repo/build}
+file=$repo/data/recognition/ja_phone_classes.tsv
+every=2
+mode=${1:-}
+case $mode in
+  "" | --check) ;;
+  *) echo "usage: $0 [--check]" >&2; exit 2 ;;
+esac
+command -v open_jtalk >/dev/null || { echo "$0: open_jtalk not found (scripts/setup.sh installs open-jtalk)" >&2; exit 1; }
+
+cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" --target train_ja_phone_classes -j2
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+python3 "$repo/scripts/jsut_katakana.py" "$tmp/katakana.tsv"
+if [ "$mode" = --check ]; then
+  "$build/tools/train_ja_phone_classes" "$tmp/katakana.tsv" "$tmp/ja_phone_classes.tsv" --every "$every"
+  cmp "$tmp/ja_phone_classes.tsv" "$file"
+  echo "made again, byte-identical to $file"
+else
+  "$build/tools/train_ja_phone_classes" "$tmp/katakana.tsv" "$file" --every "$every"
+fi

@@ -1,0 +1,203 @@
+#include "align/japanese_phone_classes.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+
+#include "core/embedded_data.h"
+#include "core/error.h"
+#include "core/tsv.h"
+
+namespace vocalip {
+namespace {
+
+double number(const std::string& field, const std::string& where) {
+  double value = 0;
+  auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
+  if (error != std::errc() || end != field.data() + field.size() || !std::isfinite(value))
+    throw Error(where + ": '" + field + "' is not a number");
+  return value;
+}
+
+std::string formatted(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+}  // namespace
+
+int japanese_class_reach(const JapanesePhoneClasses& model) {
+  int reach = 0;
+  for (int tap : model.taps) reach = std::max(reach, std::abs(tap));
+  return reach + model.tap_frames;
+}
+
+std::vector<double> japanese_class_features(const FramePosteriors& posteriors, const JapanesePhoneClasses& model, size_t from,
+                                            size_t to) {
+  std::vector<size_t> column;
+  for (const std::string& name : model.inputs) {
+    auto it = std::find(posteriors.classes.begin(), posteriors.classes.end(), name);
+    if (it == posteriors.classes.end())
+      throw Error("the phone posteriors have no class '" + name + "' that the Japanese phone classes need");
+    column.push_back(size_t(it - posteriors.classes.begin()));
+  }
+  const size_t inputs = model.inputs.size(), width = model.features();
+  const long frames = long(posteriors.frames());
+  to = std::min(to, size_t(frames));
+  from = std::min(from, to);
+  // Prefix sums over the frames padded at both ends by repeating the first and last: a tap's mean is one difference.
+  const long pad = japanese_class_reach(model), padded = frames + 2 * pad;
+  std::vector<double> prefix(size_t(padded + 1) * inputs, 0.0);
+  for (long q = 0; frames > 0 && q < padded; ++q) {
+    const float* row = posteriors.frame(size_t(std::clamp(q - pad, 0L, frames - 1)));
+    for (size_t c = 0; c < inputs; ++c) prefix[size_t(q + 1) * inputs + c] = prefix[size_t(q) * inputs + c] + row[column[c]];
+  }
+  std::vector<double> out((to - from) * width);
+  const long half = model.tap_frames / 2;
+  for (long f = long(from); f < long(to); ++f) {
+    double* x = &out[size_t(f - long(from)) * width];
+    *x++ = 1;
+    for (int tap : model.taps) {
+      const long begin = f + tap - half + pad, end = begin + model.tap_frames;
+      const double* low = &prefix[size_t(begin) * inputs];
+      const double* high = &prefix[size_t(end) * inputs];
+      for (size_t c = 0; c < inputs; ++c) *x++ = std::log(std::max(model.floor, (high[c] - low[c]) / model.tap_frames));
+    }
+  }
+  return out;
+}
+
+std::vector<double> japanese_class_scores(const FramePosteriors& posteriors, const JapanesePhoneClasses& model, size_t from,
+                                          size_t to) {
+  const std::vector<double> x = japanese_class_features(posteriors, model, from, to);
+  const size_t width = model.features(), classes = model.names.size(), frames = x.size() / width;
+  std::vector<double> out(frames * classes);
+  for (size_t f = 0; f < frames; ++f)
+    for (size_t k = 0; k < classes; ++k) {
+      const double* row = &x[f * width];
+      const std::vector<double>& w = model.coefficients[k];
+      double s = 0;
+      for (size_t j = 0; j < width; ++j) s += w[j] * row[j];
+      out[f * classes + k] = s;
+    }
+  return out;
+}
+
+JapanesePhoneClasses parse_japanese_phone_classes(std::string_view tsv, std::string_view source) {
+  JapanesePhoneClasses m;
+  std::set<std::string> seen;
+  std::map<std::pair<std::string, std::string>, std::pair<double, int>> transitions;  // (from, to) -> (log P, line)
+  for (const TsvRow& row : parse_tsv(tsv)) {
+    const std::string where = std::string(source) + " line " + std::to_string(row.line);
+    auto fail = [&](const std::string& what) { throw Error(where + ": " + what); };
+    const std::string& key = row.fields.front();
+    if (key == "class") {
+      if (!seen.count("floor")) fail("a class before the inputs, taps, tap_frames and floor rows");
+      if (row.fields.size() != 3 + m.features())
+        fail("a class needs a name, a phone and " + std::to_string(m.features()) + " coefficients (1 + taps x inputs), not " +
+             std::to_string(row.fields.size() < 3 ? 0 : row.fields.size() - 3));
+      if (std::find(m.names.begin(), m.names.end(), row.fields[1]) != m.names.end())
+        fail("class '" + row.fields[1] + "' is given twice");
+      m.names.push_back(row.fields[1]);
+      m.phones.push_back(row.fields[2]);
+      std::vector<double> w;
+      for (size_t i = 3; i < row.fields.size(); ++i) w.push_back(number(row.fields[i], where));
+      m.coefficients.push_back(std::move(w));
+      continue;
+    }
+    if (key == "transition") {
+      if (row.fields.size() != 4) fail("a transition is FROM TO LOG-PROBABILITY");
+      const double logp = number(row.fields[3], where);
+      if (logp > 0) fail("a log probability must be at most 0, not " + row.fields[3]);
+      if (!transitions.emplace(std::pair(row.fields[1], row.fields[2]), std::pair(logp, row.line)).second)
+        fail("transition " + row.fields[1] + " -> " + row.fields[2] + " is given twice");
+      continue;
+    }
+    if (!seen.insert(key).second) fail("'" + key + "' is given twice");
+    if (key == "inputs") {
+      m.inputs.assign(row.fields.begin() + 1, row.fields.end());
+      if (m.inputs.empty() || std::set<std::string>(m.inputs.begin(), m.inputs.end()).size() != m.inputs.size())
+        fail("inputs must be named, each once");
+    } else if (key == "taps" || key == "tap_frames") {
+      std::vector<int> values;
+      for (size_t i = 1; i < row.fields.size(); ++i) {
+        const double v = number(row.fields[i], where);
+        if (v != std::floor(v) || std::abs(v) > 1000) fail(key + " must be whole numbers of frames, at most 1000");
+        values.push_back(int(v));
+      }
+      if (values.empty()) fail("no " + key);
+      if (key == "taps")
+        m.taps = values;
+      else if (values.size() != 1 || values[0] < 1)
+        fail("tap_frames must be one number of at least 1");
+      else
+        m.tap_frames = values[0];
+    } else if (key == "floor") {
+      if (row.fields.size() != 2) fail("floor must be one number");
+      m.floor = number(row.fields[1], where);
+      if (!(m.floor > 0 && m.floor < 1)) fail("floor must be between 0 and 1");
+      for (const char* needed : {"inputs", "taps", "tap_frames"})
+        if (!seen.count(needed)) fail(std::string("floor before the ") + needed + " row");
+    } else {
+      fail("unknown row '" + key + "' (expected inputs, taps, tap_frames, floor, class, transition)");
+    }
+  }
+  if (m.names.size() < 2) throw Error(std::string(source) + ": fewer than two classes");
+  const size_t n = m.names.size();
+  m.transitions.assign(n * n, -INFINITY);
+  for (const auto& [pair, value] : transitions) {
+    const auto from = std::find(m.names.begin(), m.names.end(), pair.first),
+               to = std::find(m.names.begin(), m.names.end(), pair.second);
+    const std::string where = std::string(source) + " line " + std::to_string(value.second);
+    if (from == m.names.end() || to == m.names.end())
+      throw Error(where + ": transition " + pair.first + " -> " + pair.second + " names a class that is not given");
+    if (from == to) throw Error(where + ": a transition from a class to itself (" + pair.first + ")");
+    m.transitions[size_t(from - m.names.begin()) * n + size_t(to - m.names.begin())] = value.first;
+  }
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = 0; b < n; ++b)
+      if (a != b && m.transitions[a * n + b] == -INFINITY)
+        throw Error(std::string(source) + ": no transition " + m.names[a] + " -> " + m.names[b]);
+  return m;
+}
+
+std::string japanese_phone_classes_tsv(const JapanesePhoneClasses& m, std::string_view comment) {
+  std::string out;
+  for (size_t from = 0; !comment.empty() && from <= comment.size();) {
+    const size_t to = std::min(comment.find('\n', from), comment.size());
+    out += "# " + std::string(comment.substr(from, to - from)) + "\n";
+    from = to + 1;
+  }
+  out += "inputs";
+  for (const std::string& c : m.inputs) out += "\t" + c;
+  out += "\ntaps";
+  for (int t : m.taps) out += "\t" + std::to_string(t);
+  out += "\ntap_frames\t" + std::to_string(m.tap_frames) + "\nfloor\t" + formatted(m.floor) + "\n";
+  for (size_t k = 0; k < m.names.size(); ++k) {
+    out += "class\t" + m.names[k] + "\t" + m.phones[k];
+    for (double v : m.coefficients[k]) out += "\t" + formatted(v);
+    out += "\n";
+  }
+  const size_t n = m.names.size();
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = 0; b < n; ++b)
+      if (a != b) out += "transition\t" + m.names[a] + "\t" + m.names[b] + "\t" + formatted(m.transitions[a * n + b]) + "\n";
+  return out;
+}
+
+const JapanesePhoneClasses& default_japanese_phone_classes() {
+  static const JapanesePhoneClasses model = [] {
+    constexpr const char* kName = "recognition/ja_phone_classes.tsv";
+    auto text = embedded_file(kName);
+    if (!text) throw Error(std::string("internal: ") + kName + " is not embedded in this build");
+    return parse_japanese_phone_classes(*text, kName);
+  }();
+  return model;
+}
+
+}  // namespace vocalip

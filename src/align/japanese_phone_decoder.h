@@ -1,0 +1,62 @@
+#pragma once
+// Japanese phones from the voice alone: the frame-level English phone posteriors (phone_posteriors.h) scored as
+// Japanese phone classes (japanese_phone_classes.h), and the best path through them under the class bigram. Each
+// class is at least minimum_frames long (a chain of states, the last one looping); entering one costs entry_cost
+// plus language_weight times minus its log bigram probability. Offline (decode_japanese_phones) and live
+// (streaming_japanese_decoder.h) run the same search, JapanesePhoneSearch.
+#include <cstddef>
+#include <vector>
+
+#include "align/japanese_phone_classes.h"
+#include "core/frame_posteriors.h"
+#include "core/timeline.h"
+
+namespace vocalip {
+
+// Chosen on held-out Open JTalk speech (tools/train_ja_phone_classes.cpp --evaluate: the vowel on 87 % of its frames
+// from scale 0.1 to 0.4 with a language weight of 1 or 2, minimum frames 2 to 4 changing it by 0.3 %), the bilabial
+// bonus on ja-speech (bench/japanese_voice_only): see README "Japanese without a transcript".
+struct JapaneseDecoderOptions {
+  double score_scale = 0.2;  // the class scores are log-likelihoods of correlated taps: overconfident
+  double language_weight = 1;
+  double entry_cost = 0;
+  int minimum_frames = 3;
+  // nats a frame, added to the bilabial classes' scaled scores: the mouth must shut at a p/b/m, and the classes
+  // find too few of them in real speech.
+  double bilabial_bonus = 0;
+};
+
+// The Viterbi search, a frame at a time.
+class JapanesePhoneSearch {
+ public:
+  explicit JapanesePhoneSearch(const JapanesePhoneClasses& model, const JapaneseDecoderOptions& options = {});
+  // The next frame's class scores (japanese_class_scores' row).
+  void advance(const double* scores);
+  size_t frames() const { return frames_; }
+  // The class of every frame from `from` (at least forgotten()) to frames() on the best path so far.
+  std::vector<size_t> best_path(size_t from) const;
+  // The search's memory of frames before this one is let go: best_path asks for none of them again.
+  void forget_before(size_t frame);
+  size_t forgotten() const { return first_kept_; }
+
+ private:
+  size_t classes_, states_;
+  std::vector<double> enter_, bonus_;  // classes x classes: the cost of leaving one and entering the other
+  double scale_, entry_cost_;
+  size_t frames_ = 0, first_kept_ = 0;
+  std::vector<double> cost_, next_;
+  std::vector<unsigned char> how_, left_;  // per kept frame: how each state was reached; the class left on entries
+};
+
+// Japanese phones (each class's phone; the pause "sil"), contiguous from 0 to duration, neighbouring equal phones
+// one segment, Timeline::recognised and language set. No frames: one pause. Throws Error as japanese_class_scores.
+Timeline decode_japanese_phones(const FramePosteriors& posteriors, double duration,
+                                const JapanesePhoneClasses& model = default_japanese_phone_classes(),
+                                const JapaneseDecoderOptions& options = {});
+
+// The segments of per-frame classes (frame f of `labels` is frame first + f of the posteriors' clock): boundaries
+// halfway between two frames' times, as the aligner places them; frame 0 of the clock starts at 0.
+std::vector<PhoneSegment> japanese_segments(const std::vector<size_t>& labels, size_t first, double first_frame_time,
+                                            double frame_seconds, const JapanesePhoneClasses& model);
+
+}  // namespace vocalip

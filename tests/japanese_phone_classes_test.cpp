@@ -1,0 +1,200 @@
+// Japanese phones from the English phone posteriors (issue 12): the class table (data/recognition/ja_phone_classes.tsv)
+// and its parser, and the decoder on Japanese speech made here by Open JTalk and on real speech.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "align/aligner.h"
+#include "align/japanese_phone_decoder.h"
+#include "align/phone_posteriors.h"
+#include "align/phone_recognition.h"
+#include "align/streaming_japanese_decoder.h"
+#include "audio/audio.h"
+#include "core/error.h"
+#include "phones/phone_set.h"
+#include "test_support.h"
+#include "text/japanese.h"
+#include "timing/open_jtalk.h"
+
+namespace vocalip {
+namespace {
+
+using testing::shared_data;
+
+std::string error_of(const std::string& tsv) {
+  try {
+    parse_japanese_phone_classes(tsv, "t.tsv");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A valid two-class table over two inputs, one tap.
+constexpr const char* kSmallTable =
+    "# two classes\n"
+    "inputs\tAA\tSIL\ntaps\t0\ntap_frames\t1\nfloor\t0.001\n"
+    "class\ta\ta\t0\t1\t0\n"
+    "class\tsil\tsil\t0\t0\t1\n"
+    "transition\ta\tsil\t-0.1\n"
+    "transition\tsil\ta\t-0.2\n";
+
+TEST(JapanesePhoneClasses, TheCommittedTableParsesAndEveryClassIsAJapanesePhone) {
+  const JapanesePhoneClasses& m = default_japanese_phone_classes();
+  EXPECT_EQ(m.inputs, PhonePosteriorScorer().score(Audio{std::vector<float>(16000, 0.0f), 16000}).classes);
+  EXPECT_GE(m.names.size(), 10u);
+  for (size_t k = 0; k < m.names.size(); ++k) {
+    EXPECT_EQ(m.coefficients[k].size(), m.features());
+    EXPECT_NE(phone_set(Language::Japanese).find(m.phones[k]), nullptr) << m.phones[k];
+  }
+  for (const char* vowel : {"a", "i", "u", "e", "o"})
+    EXPECT_NE(std::find(m.phones.begin(), m.phones.end(), vowel), m.phones.end()) << vowel;
+  // Written back, it is the same table.
+  EXPECT_EQ(parse_japanese_phone_classes(japanese_phone_classes_tsv(m, "again"), "again"), m);
+}
+
+TEST(JapanesePhoneClasses, ErrorsNameTheFileAndTheLine) {
+  EXPECT_EQ(error_of(kSmallTable), "");
+  std::string bad = kSmallTable;
+  bad.replace(bad.find("\t-0.2"), 5, "\tx");
+  EXPECT_EQ(error_of(bad), "t.tsv line 9: 'x' is not a number");
+  bad = kSmallTable;
+  bad.replace(bad.find("0\t0\t1"), 5, "0\t0");
+  EXPECT_EQ(error_of(bad), "t.tsv line 7: a class needs a name, a phone and 3 coefficients (1 + taps x inputs), not 2");
+  EXPECT_EQ(error_of(std::string(kSmallTable) + "bias\t1\n"),
+            "t.tsv line 10: unknown row 'bias' (expected inputs, taps, tap_frames, floor, class, transition)");
+  EXPECT_EQ(error_of(std::string(kSmallTable) + "transition\ta\tsil\t-1\n"), "t.tsv line 10: transition a -> sil is given twice");
+  EXPECT_EQ(error_of(std::string(kSmallTable) + "transition\ta\tb\t-1\n"),
+            "t.tsv line 10: transition a -> b names a class that is not given");
+  EXPECT_EQ(error_of(std::string(kSmallTable) + "transition\ta\ta\t1\n"),
+            "t.tsv line 10: a log probability must be at most 0, not 1");
+  bad = kSmallTable;
+  bad.erase(bad.find("transition\tsil"));
+  EXPECT_EQ(error_of(bad), "t.tsv: no transition sil -> a");
+  for (const std::string& message : {error_of("class\ta\ta\t0\n"), error_of("inputs\tAA\tAA\n")}) {
+    EXPECT_EQ(message.rfind("t.tsv line 1: ", 0), 0u) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+TEST(JapanesePhoneClasses, NoFramesIsOnePause) {
+  const Timeline t = decode_japanese_phones(FramePosteriors{}, 1.5);
+  ASSERT_EQ(t.segments.size(), 1u);
+  EXPECT_EQ(t.segments[0].phone, kPause);
+  EXPECT_EQ(t.segments[0].end, 1.5);
+}
+
+bool is_vowel(const Timeline& t, size_t i) {
+  return phone_set(Language::Japanese).at(t.segments[i].phone).kind == PhoneKind::Vowel;
+}
+
+// The share of the reference's vowel frames (10 ms) where the other timeline's phone has the same lip group.
+double vowel_agreement(const Timeline& reference, const Timeline& other) {
+  size_t frames = 0, agree = 0, j = 0;
+  for (size_t i = 0; i < reference.segments.size(); ++i) {
+    if (!is_vowel(reference, i)) continue;
+    for (double t = reference.segments[i].start + 0.005; t < reference.segments[i].end; t += 0.01) {
+      while (j + 1 < other.segments.size() && other.segments[j].end <= t) ++j;
+      ++frames;
+      agree += lip_group(other, j) == lip_group(reference, i);
+    }
+  }
+  return frames ? double(agree) / double(frames) : 0;
+}
+
+// Every phone is a Japanese one; segments contiguous from 0 to the end.
+void expect_contiguous_japanese(const Timeline& t, double duration) {
+  EXPECT_TRUE(t.recognised);
+  EXPECT_EQ(t.language, Language::Japanese);
+  ASSERT_FALSE(t.segments.empty());
+  EXPECT_EQ(t.segments.front().start, 0);
+  EXPECT_DOUBLE_EQ(t.segments.back().end, duration);
+  for (size_t i = 0; i < t.segments.size(); ++i) {
+    EXPECT_NE(phone_set(Language::Japanese).find(t.segments[i].phone), nullptr) << t.segments[i].phone;
+    EXPECT_LT(t.segments[i].start, t.segments[i].end);
+    if (i > 0) EXPECT_EQ(t.segments[i].start, t.segments[i - 1].end);
+  }
+}
+
+// A sentence that is none of JSUT's (the classes were learnt from those), spoken here by Open JTalk with its own
+// phone labels. It is the voice the classes were learnt from (at other speeds, pitches and all-pass constants).
+TEST(JapanesePhoneClasses, OpenJTalkSpeechGivesMostlyTheRightVowels) {
+  if (!open_jtalk_available()) GTEST_SKIP() << "Open JTalk is not installed (scripts/setup.sh installs it)";
+  testing::TempDir dir;
+  const SynthesisedSpeech speech =
+      open_jtalk_speak("きょうは、いいてんきですね。まいにち、ぱんをたべます。えきまであるいてごふんです。", dir / "ja.wav");
+  const Audio audio = load_audio(speech.wav);
+  const Timeline decoded = decode_japanese_phones(PhonePosteriorScorer().score(audio), audio.duration());
+  expect_contiguous_japanese(decoded, audio.duration());
+  const double classes = vowel_agreement(speech.labels, decoded);
+  const double before = vowel_agreement(speech.labels, recognise_phones(audio, {}, {}, Language::Japanese));
+  std::printf("Open JTalk's vowel frames with that vowel recognised: classes %.3f, PocketSphinx's phone search %.3f\n", classes,
+              before);
+  EXPECT_GE(classes, 0.8);  // measured 0.912
+  EXPECT_LT(before, 0.8);   // measured 0.675
+}
+
+// Live: the same classes and search, fed in pieces; what it commits does not depend on how the audio is cut.
+TEST(JapanesePhoneClasses, TheLiveDecoderFindsTheVowelsWhateverThePieces) {
+  if (!open_jtalk_available()) GTEST_SKIP() << "Open JTalk is not installed (scripts/setup.sh installs it)";
+  testing::TempDir dir;
+  const SynthesisedSpeech speech = open_jtalk_speak("まいにち、ぱんをたべます。えきまであるいてごふんです。", dir / "ja.wav");
+  const Audio audio = load_audio(speech.wav);
+  std::vector<std::int16_t> pcm(audio.samples.size());
+  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
+                 [](float x) { return std::int16_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767)); });
+  // Committing 200 ms behind as it goes; then without commits, in pieces of two sizes.
+  Timeline timelines[3];
+  for (int run = 0; run < 3; ++run) {
+    StreamingJapaneseDecoder decoder;
+    const size_t piece = run == 2 ? 517 : 1600;
+    for (size_t i = 0; i < pcm.size(); i += piece) {
+      decoder.push(std::span(pcm).subspan(i, std::min(piece, pcm.size() - i)));
+      const StreamPhones now = decoder.phones(0);
+      EXPECT_LE(now.committed_until, now.scored_until);
+      if (run == 0) decoder.commit(decoder.scored_until() - 0.2);
+    }
+    decoder.finish();
+    timelines[run].language = Language::Japanese;
+    timelines[run].segments = decoder.phones(0).segments;
+  }
+  ASSERT_FALSE(timelines[0].segments.empty());
+  EXPECT_EQ(timelines[1].segments, timelines[2].segments);
+  const double agreement = vowel_agreement(speech.labels, timelines[0]);
+  std::printf("live: Open JTalk's vowel frames with that vowel recognised %.3f\n", agreement);
+  EXPECT_GE(agreement, 0.8);  // measured 0.874
+  size_t bilabials = 0;
+  for (size_t i = 0; i < timelines[0].segments.size(); ++i) bilabials += lip_group(timelines[0], i) == "bilabial";
+  EXPECT_GE(bilabials, 2u);  // まいにち ぱん たべます: m, p, b, m
+}
+
+// Real recordings (ja-speech, the development set): the decoded vowels are the forced alignment's of the transcript
+// on more of its vowel frames than PocketSphinx's phone search finds.
+TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
+  VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
+  const std::filesystem::path dir = shared_data() / "ja-speech/commonvoice-ja-beatrice-trainer";
+  Aligner aligner;
+  JapaneseFrontEnd front_end;
+  PhonePosteriorScorer scorer;
+  double classes = 0, before = 0;
+  const char* ids[] = {"common_voice_ja_38833628", "common_voice_ja_38843402", "common_voice_ja_38852485"};
+  for (const char* id : ids) {
+    const Audio audio = load_audio(dir / (std::string(id) + ".flac"));
+    const Timeline aligned = aligner.align(audio, front_end.read(testing::read_file(dir / (std::string(id) + ".txt"))));
+    const Timeline decoded = decode_japanese_phones(scorer.score(audio), audio.duration());
+    expect_contiguous_japanese(decoded, audio.duration());
+    classes += vowel_agreement(aligned, decoded) / 3;
+    before += vowel_agreement(aligned, recognise_phones(audio, {}, {}, Language::Japanese)) / 3;
+  }
+  std::printf("the alignment's vowel frames with that vowel recognised: classes %.3f, PocketSphinx's phone search %.3f\n",
+              classes, before);
+  EXPECT_GE(classes, 0.58);  // measured 0.656 (PocketSphinx 0.489)
+  EXPECT_GT(classes, before);
+}
+
+}  // namespace
+}  // namespace vocalip
