@@ -6,11 +6,12 @@
 // The speech is made in a temporary folder and deleted. Every tenth spoken sentence is held out of training.
 // Deterministic: the same sentences give the same bytes.
 //
-//   train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate]
+//   train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N --step N --floor X]
 //
 // --every N: speak every Nth sentence only. --cache DIR: keep each sentence's posteriors and labels there and read
 // them back next time (for trying parameters). --evaluate: decode the held-out sentences with a grid of decoder
-// parameters and print how often the class and the vowel agree with the labels.
+// parameters and print how often the class and the vowel agree with the labels. --reach, --step, --floor: another
+// window or floor (training/japanese_class_training.h), to try.
 #include <unistd.h>
 
 #include <cctype>
@@ -150,13 +151,16 @@ void evaluate(const std::vector<Spoken>& held_out, const JapanesePhoneClasses& m
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate]\n";
+    std::cerr << "usage: train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N] [--step "
+                 "N] [--floor X]\n";
     return 2;
   }
   try {
     size_t every = 1;
     std::filesystem::path cache;
     bool evaluating = false;
+    int reach = kJapaneseClassReachFrames, step = kJapaneseClassStepFrames;
+    double floor = kJapaneseClassFloor;
     for (int i = 3; i < argc; ++i) {
       if (std::strcmp(argv[i], "--every") == 0 && i + 1 < argc)
         every = size_t(std::max(1, std::atoi(argv[++i])));
@@ -164,6 +168,12 @@ int main(int argc, char** argv) {
         cache = argv[++i];
       else if (std::strcmp(argv[i], "--evaluate") == 0)
         evaluating = true;
+      else if (std::strcmp(argv[i], "--reach") == 0 && i + 1 < argc)
+        reach = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--step") == 0 && i + 1 < argc)
+        step = std::max(1, std::atoi(argv[++i]));
+      else if (std::strcmp(argv[i], "--floor") == 0 && i + 1 < argc)
+        floor = std::atof(argv[++i]);
       else
         throw Error(std::string("unknown option ") + argv[i]);
     }
@@ -189,7 +199,7 @@ int main(int argc, char** argv) {
         if (evaluating) held_out.push_back(std::move(s));
         continue;
       }
-      if (!sums) sums.emplace(japanese_class_layout(s.posteriors.classes));
+      if (!sums) sums.emplace(japanese_class_layout(s.posteriors.classes, reach, step, floor));
       sums->add(s.posteriors, s.labels);
       if (++trained % 200 == 0) std::cerr << "trained on " << trained << " sentences\n";
     }

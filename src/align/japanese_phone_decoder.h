@@ -13,9 +13,10 @@
 
 namespace vocalip {
 
-// Chosen on held-out Open JTalk speech (tools/train_ja_phone_classes.cpp --evaluate: the vowel on 87 % of its frames
-// from scale 0.1 to 0.4 with a language weight of 1 or 2, minimum frames 2 to 4 changing it by 0.3 %), the bilabial
-// bonus on ja-speech (bench/japanese_voice_only): see README "Japanese without a transcript".
+// Chosen on 225 held-out Open JTalk sentences (tools/train_ja_phone_classes.cpp --evaluate: the vowel on 86.0-87.1 %
+// of its frames at scales 0.1-0.4, language weights 1-2, 2-4 minimum frames), the bilabial bonus on ja-speech, the
+// development set (bench/japanese_voice_only: dominant vowel / weights r / mouth closed at the m/b/p: 0 nats 58.8 % /
+// 0.571 / 26.9 %, 1 57.7 % / 0.578 / 49.3 %, 1.5 57.9 % / 0.584 / 59.7 %, 2 55.0 % / 0.561 / 70.1 %).
 struct JapaneseDecoderOptions {
   double score_scale = 0.2;  // the class scores are log-likelihoods of correlated taps: overconfident
   double language_weight = 1;
@@ -23,7 +24,7 @@ struct JapaneseDecoderOptions {
   int minimum_frames = 3;
   // nats a frame, added to the bilabial classes' scaled scores: the mouth must shut at a p/b/m, and the classes
   // find too few of them in real speech.
-  double bilabial_bonus = 0;
+  double bilabial_bonus = 1.5;
 };
 
 // The Viterbi search, a frame at a time.
