@@ -13,7 +13,7 @@
 
 namespace vocalip {
 
-// Chosen on 225 held-out Open JTalk sentences (tools/train_ja_phone_classes.cpp --evaluate: the vowel on 86.0-87.1 %
+// Chosen on 250 held-out Open JTalk sentences (tools/train_ja_phone_classes.cpp --evaluate: the vowel on 86.0-87.1 %
 // of its frames at scales 0.1-0.4, language weights 1-2, 2-4 minimum frames), the bilabial bonus on ja-speech, the
 // development set (bench/japanese_voice_only: dominant vowel / weights r / mouth closed at the m/b/p: 0 nats 58.8 % /
 // 0.571 / 26.9 %, 1 57.7 % / 0.578 / 49.3 %, 1.5 57.9 % / 0.584 / 59.7 %, 2 55.0 % / 0.561 / 70.1 %).
