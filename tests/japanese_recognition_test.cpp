@@ -1,5 +1,7 @@
-// Japanese phones from the voice alone (`--lang ja` without a transcript): Japanese phonotactics over the English
-// acoustic phones (data/phones/ja_phones.arpa), the phones found mapped back to Japanese ones, offline and live.
+// Japanese phones from the voice alone (`--lang ja` without a transcript). recognise_phones(..., Japanese): Japanese
+// phonotactics over the English acoustic phones (data/phones/ja_phones.arpa), the phones found mapped back to
+// Japanese ones; the stream, `align` and `batch` without text: the Japanese phone classes (align/japanese_phone_decoder.h,
+// tests/japanese_phone_classes_test.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
