@@ -23,7 +23,7 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     // Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); the lips come from the
     // phones, as with a transcript (the English lip regression does not tell Japanese vowels apart).
     if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
-    out.timeline = decode_japanese_phones(PhonePosteriorScorer().score(audio), input.duration());
+    out.timeline = decode_japanese_phones(scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio), input.duration());
     if (progress) progress(1.0);
   } else {
     out.timeline = recognise_phones(audio, {}, progress, language);
