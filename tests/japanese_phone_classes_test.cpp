@@ -13,9 +13,12 @@
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "align/streaming_japanese_decoder.h"
+#include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
+#include "model/default_model.h"
 #include "phones/phone_set.h"
+#include "synth/synthesize.h"
 #include "test_support.h"
 #include "text/japanese.h"
 #include "timing/open_jtalk.h"
@@ -134,7 +137,7 @@ TEST(JapanesePhoneClasses, OpenJTalkSpeechGivesMostlyTheRightVowels) {
   const double before = vowel_agreement(speech.labels, recognise_phones(audio, {}, {}, Language::Japanese));
   std::printf("Open JTalk's vowel frames with that vowel recognised: classes %.3f, PocketSphinx's phone search %.3f\n", classes,
               before);
-  EXPECT_GE(classes, 0.8);  // measured 0.912
+  EXPECT_GE(classes, 0.8);  // measured 0.900
   EXPECT_LT(before, 0.8);   // measured 0.675
 }
 
@@ -166,10 +169,26 @@ TEST(JapanesePhoneClasses, TheLiveDecoderFindsTheVowelsWhateverThePieces) {
   EXPECT_EQ(timelines[1].segments, timelines[2].segments);
   const double agreement = vowel_agreement(speech.labels, timelines[0]);
   std::printf("live: Open JTalk's vowel frames with that vowel recognised %.3f\n", agreement);
-  EXPECT_GE(agreement, 0.8);  // measured 0.874
+  EXPECT_GE(agreement, 0.8);  // measured 0.862
   size_t bilabials = 0;
   for (size_t i = 0; i < timelines[0].segments.size(); ++i) bilabials += lip_group(timelines[0], i) == "bilabial";
   EXPECT_GE(bilabials, 2u);  // まいにち ぱん たべます: m, p, b, m
+}
+
+// Quiet room noise (no speech) through what `animate --lang ja` runs: pauses only, so the mouth rests.
+TEST(JapanesePhoneClasses, QuietNoiseIsPausesAndTheMouthRests) {
+  Audio noise;
+  std::uint32_t state = 12345;
+  for (int i = 0; i < 3 * kAlignSampleRate; ++i) {
+    state = state * 1664525u + 1013904223u;
+    noise.samples.push_back(1e-3f * (float(state >> 8) / float(1 << 24) - 0.5f));
+  }
+  const VoiceOnlyPhones phones = voice_only_phones(noise, Language::Japanese, true);
+  expect_contiguous_japanese(phones.timeline, noise.duration());
+  for (const PhoneSegment& s : phones.timeline.segments) EXPECT_EQ(s.phone, kPause) << s.start << "-" << s.end;
+  const SynthesisResult result = synthesize(phones.timeline, default_model());
+  for (const auto& weights : result.weights.weights)
+    for (double w : weights) EXPECT_EQ(w, 0.0);
 }
 
 // Real recordings (ja-speech, the development set): the decoded vowels are the forced alignment's of the transcript
@@ -192,7 +211,7 @@ TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
   }
   std::printf("the alignment's vowel frames with that vowel recognised: classes %.3f, PocketSphinx's phone search %.3f\n",
               classes, before);
-  EXPECT_GE(classes, 0.58);  // measured 0.656 (PocketSphinx 0.489)
+  EXPECT_GE(classes, 0.58);  // measured 0.658 (PocketSphinx 0.489)
   EXPECT_GT(classes, before);
 }
 

@@ -63,14 +63,14 @@ void JapanesePhoneSearch::advance(const double* scores) {
   ++frames_;
 }
 
-std::vector<size_t> JapanesePhoneSearch::best_path(size_t from) const {
+std::vector<size_t> JapanesePhoneSearch::best_path(size_t from, bool ended) const {
   from = std::max(from, first_kept_);
   if (from >= frames_) return {};
   const size_t S = states_, C = classes_;
-  // The best state at the last frame; a class not yet through its chain is as good as one that is.
-  size_t best = 0;
-  for (size_t i = 1; i < C * S; ++i)
-    if (cost_[i] < cost_[best]) best = i;
+  // The best state at the last frame; before the end, a class not yet through its chain is as good as one that is.
+  size_t best = S - 1;
+  for (size_t i = 0; i < C * S; ++i)
+    if ((!ended || i % S == S - 1) && cost_[i] < cost_[best]) best = i;
   size_t c = best / S, s = best % S;
   std::vector<size_t> out(frames_ - from);
   for (size_t f = frames_; f-- > from;) {
@@ -122,10 +122,26 @@ Timeline decode_japanese_phones(const FramePosteriors& posteriors, double durati
   const std::vector<double> scores = japanese_class_scores(posteriors, model);
   JapanesePhoneSearch search(model, options);
   for (size_t f = 0; f < frames; ++f) search.advance(&scores[f * classes]);
-  for (PhoneSegment& s : japanese_segments(search.best_path(0), 0, posteriors.first_frame_time, posteriors.frame_seconds, model))
+  for (PhoneSegment& s :
+       japanese_segments(search.best_path(0, true), 0, posteriors.first_frame_time, posteriors.frame_seconds, model))
     if (s.start < duration) out.segments.push_back(s);
   for (size_t i = 0; i + 1 < out.segments.size(); ++i) out.segments[i].end = out.segments[i + 1].start;
   out.segments.back().end = duration;
+  // A bilabial with pauses (or the recording's ends) on both sides is a closed mouth at rest: one pause. The bonus
+  // finds such ones in the odd last frames of a recording's padded end (measured on quiet noise).
+  std::vector<PhoneSegment> merged;
+  for (size_t i = 0; i < out.segments.size(); ++i) {
+    PhoneSegment s = out.segments[i];
+    const PhoneInfo* info = phone_set(Language::Japanese).find(s.phone);
+    const bool pause_before = i == 0 || out.segments[i - 1].phone == kPause;
+    const bool pause_after = i + 1 == out.segments.size() || out.segments[i + 1].phone == kPause;
+    if (info && info->group == "bilabial" && pause_before && pause_after) s.phone = kPause;
+    if (!merged.empty() && merged.back().phone == s.phone)
+      merged.back().end = s.end;
+    else
+      merged.push_back(s);
+  }
+  out.segments = std::move(merged);
   return out;
 }
 

@@ -88,8 +88,8 @@ struct StreamingJapaneseDecoder::Impl {
   std::vector<PhoneSegment> provisional() const {
     JapanesePhoneSearch ahead = search;
     while (ahead.frames() < scored) ahead.advance(scores_of(ahead.frames()).data());
-    return japanese_segments(ahead.best_path(committed_frame), committed_frame, kept.first_frame_time, kept.frame_seconds,
-                             classes);
+    return japanese_segments(ahead.best_path(committed_frame, finished), committed_frame, kept.first_frame_time,
+                             kept.frame_seconds, classes);
   }
   double provisional_until() const { return boundary(scored); }
 };
