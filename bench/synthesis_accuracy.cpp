@@ -3,12 +3,14 @@
 // Prints one table; every row comes from this one run.
 //
 //   synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE]
-//                      [--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live]]
+//                      [--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live | --only-live]]
 //
 // --voice-only adds the validation sets' lips from their audio alone: offline by the lip regression on phone
 // posteriors (as `vocalip animate AUDIO`; each fold's regression learnt without its left-out speaker), by the expected
 // lips under the recogniser's confusions (the method before), the mean of the two, the phones as recognised, and live
-// (`vocalip stream` without text; --no-live leaves it out: it takes some ten minutes).
+// (`vocalip stream` without text: the live regression on the live posteriors, the weights on the phones of the live
+// phone loop or of PocketSphinx's recogniser; --no-live leaves it out; --only-live leaves out every other row but
+// "this method", for choosing the live path's parameters).
 //
 // Validation holds whole speakers out (training/grid_corpus.h): each speaker but s1 is left out in turn and validated
 // by a model trained on the rest (s1's training sentences and the other small speakers); s1's held-out sentences are
@@ -57,6 +59,7 @@
 
 #include "align/aligner.h"
 #include "align/phone_loop.h"
+#include "align/live_phone_posteriors.h"
 #include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "capture/video_capture.h"
@@ -134,6 +137,9 @@ std::string fixed(double v, int digits) {
 struct RegressionChoice {
   double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost;
   int reach = kRegressionReachFrames, step = kRegressionStepFrames;
+  // Live: how far ahead the taps reach, the ridge, and the s of phones before the frame in each window.
+  int live_ahead = kLiveRegressionAheadFrames;
+  double live_ridge = kRegressionRidge, live_history = StreamOptions{}.live_recognition_history;
 };
 
 void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, RegressionChoice& regression,
@@ -190,6 +196,12 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.reach = static_cast<int>(value);
   else if (name == "regression_step")
     regression.step = static_cast<int>(value);
+  else if (name == "live_ahead")
+    regression.live_ahead = static_cast<int>(value);
+  else if (name == "live_ridge")
+    regression.live_ridge = value;
+  else if (name == "live_history")
+    regression.live_history = value;
   else if (name == "target_prior_peaks")
     adaptation.target_prior_peaks = value;
   else if (name == "base_instances_kept")
@@ -222,7 +234,7 @@ int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache, evaluation, adaptation_dir,
                         compare_model;
   std::vector<std::string> settings;
-  bool voice_only = false, live = true;
+  bool voice_only = false, live = true, only_live = false;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--grid" && i + 1 < argc)
@@ -241,9 +253,11 @@ int main(int argc, char** argv) {
       voice_only = true;
     else if (arg == "--no-live")
       live = false;
+    else if (arg == "--only-live")
+      voice_only = only_live = true;
     else {
       std::cerr << "usage: synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE] "
-                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live]]\n";
+                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live | --only-live]]\n";
       return 2;
     }
   }
@@ -396,6 +410,7 @@ int main(int argc, char** argv) {
     std::map<const UnitModel*, PhoneConfusion> confusion_of;  // a fold's confusions, counted without its left-out speaker
     std::map<const UnitModel*, LipRegression> regression_of;  // likewise the lip regression
     std::map<const Timeline*, FramePosteriors> posteriors_of;
+    std::map<const UnitModel*, LipRegression> live_regression_of;
     bool same_confusion = false;
     SynthesisOptions as_recognised = ours;
     as_recognised.recognition_samples = 0;
@@ -421,14 +436,28 @@ int main(int argc, char** argv) {
       // The lip regression: each fold's learnt without its left-out speaker, from the training utterances' posteriors
       // and lips (normalised with the model's speakers, which are the training speakers).
       PhonePosteriorScorer scorer;
-      const std::map<std::string, LipRegressionSums> sums_of =
-          lip_regression_sums(grid, training, model.speakers, scorer, regression_choice.posterior_scale, regression_choice.reach,
-                              regression_choice.step);
+      const std::map<std::string, LipRegressionSums> sums_of = lip_regression_sums(
+          grid, training, model.speakers, [&](const Audio& a) { return scorer.score(a, regression_choice.posterior_scale); },
+          [&](const std::vector<std::string>& classes) {
+            return lip_regression_layout(classes, regression_choice.reach, regression_choice.step);
+          });
       auto regression_without = [&](const std::string& left_out) {
         return lip_regression_without(sums_of, left_out, regression_choice.ridge);
       };
       regression_of[&model] = regression_without("");
       for (const auto& [speaker, fold_model] : fold_models) regression_of[fold_model.get()] = regression_without(speaker);
+      // The live regression likewise, on the posteriors as a live stream scores them (align/live_phone_posteriors.h).
+      if (live) {
+        LivePhonePosteriors live_scorer;
+        const std::map<std::string, LipRegressionSums> live_sums = lip_regression_sums(
+            grid, training, model.speakers, [&](const Audio& a) { return live_scorer.score(a); },
+            [&](const std::vector<std::string>& classes) {
+              return lip_regression_layout(classes, regression_choice.reach, regression_choice.step, regression_choice.live_ahead);
+            });
+        live_regression_of[&model] = lip_regression_without(live_sums, "", regression_choice.live_ridge);
+        for (const auto& [speaker, fold_model] : fold_models)
+          live_regression_of[fold_model.get()] = lip_regression_without(live_sums, speaker, regression_choice.live_ridge);
+      }
       for (const auto& [timeline, audio] : audio_of)
         posteriors_of[timeline] = scorer.score(load_audio(audio), regression_choice.posterior_scale);
       auto regressed = [&](double weight) {
@@ -462,11 +491,24 @@ int main(int argc, char** argv) {
                  }},
           Method{"voice only, offline (phones as recognised)",
                  [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, as_recognised); }}};
-      if (live)
-        voice.push_back(Method{"voice only, live (150 ms look-ahead)", [&](const Timeline& t, const UnitModel& m) {
-                                 return from_live_stream(audio_of.at(&t), m, ours, 0.15);
-                               }});
+      auto live_stream = [&](StreamOptions::LivePhones phones) {
+        return [&, phones](const Timeline& t, const UnitModel& m) {
+          StreamOptions stream;
+          stream.live_regression = &live_regression_of.at(&m);
+          stream.live_phones = phones;
+          stream.live_recognition_history = regression_choice.live_history;
+          return from_live_stream(audio_of.at(&t), m, ours, 0.15, stream);
+        };
+      };
+      if (live) {
+        voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, phone loop: stream)",
+                               live_stream(StreamOptions::LivePhones::Loop)});
+        voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, PocketSphinx's phones)",
+                               live_stream(StreamOptions::LivePhones::Recogniser)});
+      }
       methods.insert(methods.begin() + 1, voice.begin(), voice.end());
+      if (only_live)
+        std::erase_if(methods, [](const Method& m) { return m.name != "this method" && m.name.rfind("voice only, live", 0) != 0; });
     }
     if (compared)
       methods.insert(methods.begin() + 2,

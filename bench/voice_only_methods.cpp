@@ -37,18 +37,17 @@ PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training,
   return phone_confusion_from_counts(counts);
 }
 
-std::map<std::string, LipRegressionSums> lip_regression_sums(const std::filesystem::path& grid,
-                                                             const std::vector<TrainingUtterance>& training,
-                                                             const std::vector<SpeakerModel>& speakers,
-                                                             PhonePosteriorScorer& scorer, double posterior_scale, int reach,
-                                                             int step) {
+std::map<std::string, LipRegressionSums> lip_regression_sums(
+    const std::filesystem::path& grid, const std::vector<TrainingUtterance>& training, const std::vector<SpeakerModel>& speakers,
+    const std::function<FramePosteriors(const Audio&)>& score,
+    const std::function<LipRegression(const std::vector<std::string>&)>& layout) {
   std::map<std::string, LipRegressionSums> sums;
   for (const TrainingUtterance& u : training) {
     if (u.timeline.low_confidence) continue;
-    const FramePosteriors p = scorer.score(load_audio(grid / u.speaker / "audio" / (u.id + ".flac")), posterior_scale);
+    const FramePosteriors p = score(load_audio(grid / u.speaker / "audio" / (u.id + ".flac")));
     auto speaker = std::find_if(speakers.begin(), speakers.end(), [&](const SpeakerModel& s) { return s.name == u.speaker; });
     if (speaker == speakers.end()) throw Error("internal: no normalisation for speaker " + u.speaker);
-    sums.try_emplace(u.speaker, lip_regression_layout(p.classes, reach, step)).first->second.add(u, *speaker, p);
+    sums.try_emplace(u.speaker, layout(p.classes)).first->second.add(u, *speaker, p);
   }
   return sums;
 }
@@ -63,12 +62,11 @@ LipRegression lip_regression_without(const std::map<std::string, LipRegressionSu
 }
 
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,
-                          double lookahead) {
+                          double lookahead, StreamOptions stream_options) {
   const Audio audio = load_audio(audio_file);
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
-  StreamOptions stream_options;
   stream_options.lookahead = lookahead;
   stream_options.synthesis = options;
   StreamingLipSync sync(model, stream_options);

@@ -3,13 +3,16 @@
 // utterance's audio alone, offline (recognised phones, then synthesis, as `vocalip animate AUDIO` without text)
 // and live (`vocalip stream` without text: 100 ms pieces, the stream's look-ahead).
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "align/phone_posteriors.h"
+#include "audio/audio.h"
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "stream/streaming_lip_sync.h"
 #include "synth/lip_regression.h"
 #include "synth/phone_confusion.h"
 #include "synth/synthesize.h"
@@ -28,20 +31,21 @@ Timeline recognised_timeline(const std::filesystem::path& audio_file, const std:
 PhoneConfusion confusion_without(const std::vector<TrainingUtterance>& training, const std::vector<Timeline>& recognised,
                                  const std::string& left_out);
 
-// Each training speaker's lip regression sums over their confidently aligned utterances (their audio's posteriors at
-// posterior_scale; lips normalised with their entry of speakers, the model's), with the window of reach and step.
-std::map<std::string, LipRegressionSums> lip_regression_sums(const std::filesystem::path& grid,
-                                                             const std::vector<TrainingUtterance>& training,
-                                                             const std::vector<SpeakerModel>& speakers,
-                                                             PhonePosteriorScorer& scorer, double posterior_scale, int reach,
-                                                             int step);
+// Each training speaker's lip regression sums over their confidently aligned utterances (their audio's posteriors as
+// score gives them; lips normalised with their entry of speakers, the model's), with the taps layout gives for the
+// posteriors' classes.
+std::map<std::string, LipRegressionSums> lip_regression_sums(
+    const std::filesystem::path& grid, const std::vector<TrainingUtterance>& training, const std::vector<SpeakerModel>& speakers,
+    const std::function<FramePosteriors(const Audio&)>& score,
+    const std::function<LipRegression(const std::vector<std::string>&)>& layout);
 
 // The regression learnt from every speaker's sums but left_out's.
 LipRegression lip_regression_without(const std::map<std::string, LipRegressionSums>& sums, const std::string& left_out,
                                      double ridge);
 
 // The live stream's frames without text: trajectory = the frames' lip estimate, shown = sum K_n w_n of their weights.
+// stream: its options but the synthesis ones (options) and the look-ahead.
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,
-                          double lookahead);
+                          double lookahead, StreamOptions stream = {});
 
 }  // namespace vocalip::bench

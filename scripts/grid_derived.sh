@@ -5,7 +5,7 @@
 #
 #   scripts/grid_derived.sh TOOL FILE [--check]      FILE relative to the repository
 #
-# Builds TOOL in $VOCALIP_BUILD_DIR (default: build/).
+# Builds TOOL in $VOCALIP_BUILD_DIR (default: build/); $VOCALIP_TOOL_ARGS go to it before the corpus.
 set -eu
 repo=$(cd "$(dirname "$0")/.." && pwd)
 grid=${VOCALIP_GRID_DIR:-$repo/../shared/data/grid}
@@ -26,10 +26,10 @@ cmake --build "$build" --target "$tool" -j2
 if [ "$mode" = --check ]; then
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT
-  "$build/tools/$tool" "$grid" "$tmp/$(basename "$file")"
+  "$build/tools/$tool" ${VOCALIP_TOOL_ARGS:-} "$grid" "$tmp/$(basename "$file")"
   cmp "$tmp/$(basename "$file")" "$file"
   echo "made again, byte-identical to $file"
 else
   mkdir -p "$(dirname "$file")"
-  "$build/tools/$tool" "$grid" "$file"
+  "$build/tools/$tool" ${VOCALIP_TOOL_ARGS:-} "$grid" "$file"
 fi

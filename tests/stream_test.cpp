@@ -167,21 +167,30 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
   EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.7);
 }
 
-// Without a transcript, phones are recognised: the frames still do not depend on the pieces the audio
-// comes in, stay in [0, 1], and follow the offline result (with the transcript) of the same audio.
-TEST(Stream, WithoutTextPhonesAreRecognised) {
+// Without a transcript, the lips come from the voice alone: the frames still do not depend on the pieces the audio
+// comes in, stay in [0, 1], and follow the lips of the offline result with the transcript of the same audio better
+// than the stream did before the live regression (the height, the lip trajectory and the one the weights show, on
+// these sentences: r 0.850 and 0.843 when this was written; 0.731 and 0.736 with the expected lips on PocketSphinx's
+// phones before).
+TEST(Stream, WithoutTextTheLipsFromTheVoiceFollowTheTranscripts) {
   VOCALIP_REQUIRE_SHARED_DATA("grid");
   Aligner aligner;
-  std::vector<double> streamed_height, offline_height;
-  for (size_t which : {4, 6}) {
+  std::vector<double> streamed_height, shown_height, offline_height;
+  for (size_t which : {4, 6, 8}) {
     const Utterance u = grid_held_out(which);
     auto recognised = [&](size_t chunk) {
       StreamingLipSync sync(default_model());
       return stream_all(sync, u.pcm, chunk);
     };
-    const std::vector<StreamFrame> frames = recognised(160), whole = recognised(u.pcm.size());
-    ASSERT_EQ(frames.size(), whole.size());
-    for (size_t k = 0; k < frames.size(); ++k) ASSERT_EQ(frames[k].weights, whole[k].weights) << k;
+    const std::vector<StreamFrame> frames = recognised(160);
+    for (size_t chunk : {size_t(1), size_t(333), u.pcm.size()}) {
+      const std::vector<StreamFrame> other = recognised(chunk);
+      ASSERT_EQ(frames.size(), other.size());
+      for (size_t k = 0; k < frames.size(); ++k) {
+        ASSERT_EQ(frames[k].weights, other[k].weights) << "chunk " << chunk << " frame " << k;
+        ASSERT_EQ(frames[k].lip, other[k].lip) << "chunk " << chunk << " frame " << k;
+      }
+    }
     const SynthesisResult offline = synthesize(aligner.align(as_audio(u.pcm), u.transcript), default_model());
     ASSERT_EQ(frames.size(), offline.weights.frames());
     WeightTrack track{30, offline.weights.targets, std::vector<std::vector<double>>(offline.targets.size())};
@@ -192,11 +201,40 @@ TEST(Stream, WithoutTextPhonesAreRecognised) {
       }
     const LipTrajectory shown = reproduce_lips(track, offline.targets);
     for (size_t k = 0; k < frames.size(); ++k) {
-      streamed_height.push_back(shown.samples[k].height);
-      offline_height.push_back(offline.reproduction.samples[k].height);
+      streamed_height.push_back(frames[k].lip.height);
+      shown_height.push_back(shown.samples[k].height);
+      offline_height.push_back(offline.lip.samples[k].height);
     }
   }
-  EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.0);
+  EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.8);
+  EXPECT_GT(testing::correlation(shown_height, offline_height), 0.8);
+}
+
+// Without a transcript, frame k is made of the audio up to its decision (k / fps + the look-ahead) alone: whatever
+// comes after does not change it (the live regression's taps read only posteriors scored by then).
+TEST(Stream, WithoutTextAFrameDependsOnNoAudioAfterItsDecision) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  const Utterance u = grid_held_out(5), other = grid_held_out(7);
+  StreamingLipSync sync(default_model());
+  const std::vector<StreamFrame> frames = stream_all(sync, u.pcm, 1600);
+  for (double cut : {0.9, 1.37, 2.0}) {
+    std::vector<std::int16_t> changed(u.pcm.begin(), u.pcm.begin() + long(cut * kAlignSampleRate));
+    changed.insert(changed.end(), other.pcm.begin(), other.pcm.end());
+    StreamingLipSync changed_sync(default_model());
+    const std::vector<StreamFrame> changed_frames = stream_all(changed_sync, changed, 1600);
+    size_t same = 0;
+    for (size_t k = 0; k < frames.size() && k < changed_frames.size(); ++k) {
+      if (frames[k].time + StreamOptions{}.lookahead > cut + 1e-9) break;
+      ASSERT_EQ(frames[k].weights, changed_frames[k].weights) << "cut " << cut << " frame " << k;
+      ASSERT_EQ(frames[k].lip, changed_frames[k].lip) << "cut " << cut << " frame " << k;
+      ++same;
+    }
+    EXPECT_EQ(same, size_t(std::floor((cut - 0.15) * 30 + 1e-9)) + 1);
+    // And the frames after it do change (the test would pass trivially otherwise).
+    bool differs = false;
+    for (size_t k = same; k < frames.size() && k < changed_frames.size(); ++k) differs |= frames[k].lip != changed_frames[k].lip;
+    EXPECT_TRUE(differs) << cut;
+  }
 }
 
 // The share of the time in [from, to) that is speech (not a pause) in both timelines, over the time that is

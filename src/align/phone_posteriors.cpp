@@ -4,20 +4,40 @@
 #include <cmath>
 
 #include "align/acoustic_model.h"
+#include "align/phone_classes.h"
 
 namespace vocalip {
 
+namespace align {
+
+PhoneClasses::PhoneClasses(const AcousticModel& model) : phones(model.phone_names()) {
+  for (int p = 0; p < int(phones.size()); ++p) {
+    hmms.push_back(model.context_independent_hmm(p));
+    senones.insert(senones.end(), hmms.back().senones.begin(), hmms.back().senones.end());
+  }
+}
+
+void PhoneClasses::append_posteriors(const std::int16_t* costs, double scale, std::vector<float>& out) const {
+  thread_local std::vector<double> log_likelihood;
+  log_likelihood.resize(phones.size());
+  double best = -INFINITY;
+  for (size_t p = 0; p < phones.size(); ++p) {
+    int cost = costs[hmms[p].senones[0]];
+    for (int senone : hmms[p].senones) cost = std::min<int>(cost, costs[senone]);
+    log_likelihood[p] = -cost * kScoreUnitNats * scale;
+    best = std::max(best, log_likelihood[p]);
+  }
+  double total = 0;
+  for (double& l : log_likelihood) total += (l = std::exp(l - best));
+  for (double l : log_likelihood) out.push_back(float(l / total));
+}
+
+}  // namespace align
+
 struct PhonePosteriorScorer::Impl {
   align::AcousticModel model;
-  std::vector<std::string> phones;
-  std::vector<align::PhoneHmm> hmms;  // each phone's context-independent states
-  std::vector<int> senones;           // every one of those states' senones: the scorer is asked for these alone
-  explicit Impl(const AlignerOptions& options) : model(acoustic_model_directory(options)), phones(model.phone_names()) {
-    for (int p = 0; p < int(phones.size()); ++p) {
-      hmms.push_back(model.context_independent_hmm(p));
-      senones.insert(senones.end(), hmms.back().senones.begin(), hmms.back().senones.end());
-    }
-  }
+  align::PhoneClasses classes;
+  explicit Impl(const AlignerOptions& options) : model(acoustic_model_directory(options)), classes(model) {}
 };
 
 PhonePosteriorScorer::PhonePosteriorScorer(const AlignerOptions& options) : impl_(std::make_unique<Impl>(options)) {}
@@ -28,14 +48,13 @@ FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale) {
                           ? input
                           : to_mono_resampled(input.samples, 1, input.sample_rate);
   FramePosteriors out;
-  out.classes = impl_->phones;
+  out.classes = impl_->classes.phones;
   out.first_frame_time = impl_->model.window_centre_offset();
   out.frame_seconds = align::kFrameSeconds;
   const size_t classes = out.classes.size();
   // Stretches start on the frame grid, so frames keep one 10 ms clock across them.
   const size_t hop = size_t(std::lround(align::kFrameSeconds * kAlignSampleRate));
   const size_t stretch = size_t(kPosteriorStretchSeconds * kAlignSampleRate) / hop * hop;
-  std::vector<double> log_likelihood(classes);
   for (size_t start = 0; start < audio.samples.size(); start += stretch) {
     const size_t length = std::min(stretch, audio.samples.size() - start);
     const size_t first = start / hop;  // this stretch's frame 0 on the whole recording's clock
@@ -47,19 +66,9 @@ FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale) {
     }
     out.values.resize(first * classes);
     impl_->model.score(
-        std::span<const float>(audio.samples).subspan(start, length), [&]() -> const std::vector<int>& { return impl_->senones; },
-        [&](const std::int16_t* costs) {
-          double best = -INFINITY;
-          for (size_t p = 0; p < classes; ++p) {
-            int cost = costs[impl_->hmms[p].senones[0]];
-            for (int senone : impl_->hmms[p].senones) cost = std::min<int>(cost, costs[senone]);
-            log_likelihood[p] = -cost * align::kScoreUnitNats * scale;
-            best = std::max(best, log_likelihood[p]);
-          }
-          double total = 0;
-          for (double& l : log_likelihood) total += (l = std::exp(l - best));
-          for (double l : log_likelihood) out.values.push_back(float(l / total));
-        });
+        std::span<const float>(audio.samples).subspan(start, length),
+        [&]() -> const std::vector<int>& { return impl_->classes.senones; },
+        [&](const std::int16_t* costs) { impl_->classes.append_posteriors(costs, scale, out.values); });
   }
   return out;
 }

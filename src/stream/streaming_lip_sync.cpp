@@ -4,9 +4,11 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/error.h"
+#include "align/live_phone_loop.h"
+#include "align/live_phone_posteriors.h"
 #include "align/streaming_aligner.h"
 #include "align/streaming_recogniser.h"
+#include "core/error.h"
 #include "phones/phone_set.h"
 
 namespace vocalip {
@@ -31,9 +33,8 @@ double nominal_seconds(Language language, const std::string& phone) {
 
 bool has_vowel(const Timeline& timeline) {
   const PhoneSet& phones = phone_set(timeline.language);
-  return std::any_of(timeline.segments.begin(), timeline.segments.end(), [&](const PhoneSegment& s) {
-    return s.phone != kPause && phones.at(s.phone).kind == PhoneKind::Vowel;
-  });
+  return std::any_of(timeline.segments.begin(), timeline.segments.end(),
+                     [&](const PhoneSegment& s) { return s.phone != kPause && phones.at(s.phone).kind == PhoneKind::Vowel; });
 }
 
 void check(const StreamOptions& options) {
@@ -47,7 +48,6 @@ void check(const StreamOptions& options) {
   if (!(options.live_recognition_history > 0 && options.live_recognition_history <= 60))
     fail("stream history without a transcript must be more than 0 and at most 60 s");
   if (!(options.seam_seconds > 0 && options.seam_seconds <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
-  if (options.live_recognition_samples < 0) fail("live recognition samples must not be negative");
   if (!(options.synthesis.fps >= kMinFps && options.synthesis.fps <= kMaxFps)) {
     std::ostringstream m;
     m << "frame rate " << options.synthesis.fps << " is out of range; give an fps from " << kMinFps << " to " << kMaxFps;
@@ -69,16 +69,35 @@ struct StreamingLipSync::Impl {
   std::vector<double> last_weights;
   LipSample last_lip;
   bool finished = false;
-  bool recognised = false;  // phones from the recogniser: synthesised as expected lips (synth/expected_lip_motion.h)
+  bool recognised = false;  // no transcript: phones recognised
+  // English without a transcript: the live posteriors the lips are regressed from (the phone loop's, or scored
+  // alongside PocketSphinx's recogniser: own_posteriors), and the regression.
+  const LivePhonePosteriors* posteriors = nullptr;
+  std::unique_ptr<LivePhonePosteriors> own_posteriors;
+  const LipRegression* regression = nullptr;
 
   Impl(const UnitModel& m, const Transcript* transcript, const StreamOptions& o)
       : model(m), language(transcript ? transcript->language : o.recognised_language), options(o) {
     check(options);
+    recognised = !transcript;
     if (transcript) {
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
+    } else if (language != Language::English) {
+      phone_source = std::make_unique<StreamingRecogniser>(options.aligner, language);
     } else {
-      phone_source = std::make_unique<StreamingRecogniser>(options.aligner, options.recognised_language);
-      recognised = true;
+      regression = options.live_regression ? options.live_regression : &default_live_lip_regression();
+      if (regression->classes.empty()) throw Error("this build has no live lip regression for lips from the voice alone");
+      // The posteriors a window reads reach back its history and the regression's taps (a second is ample).
+      const double keep = options.live_recognition_history + 1;
+      if (options.live_phones == StreamOptions::LivePhones::Loop) {
+        auto loop = std::make_unique<LivePhoneLoop>(options.aligner, keep);
+        posteriors = &loop->posteriors();
+        phone_source = std::move(loop);
+      } else {
+        phone_source = std::make_unique<StreamingRecogniser>(options.aligner, language);
+        own_posteriors = std::make_unique<LivePhonePosteriors>(options.aligner);
+        posteriors = own_posteriors.get();
+      }
     }
     for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
     for (const BlendTarget& t : options.synthesis.extra_targets) targets.push_back(t.name);
@@ -119,6 +138,8 @@ struct StreamingLipSync::Impl {
           segments.push_back({segments.back().end, horizon, kPause, ""});
       }
     }
+    // Regressed lips need no phones before the window's history: a long pause before it is cut there.
+    if (posteriors && segments.front().end > since) segments.front().start = std::max(segments.front().start, since);
     first_frame = size_t(std::floor(segments.front().start * options.synthesis.fps + 1e-9));
     const double shift = frame_time(first_frame);
     for (PhoneSegment& s : segments) s.start -= shift, s.end -= shift;
@@ -138,7 +159,18 @@ struct StreamingLipSync::Impl {
     // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
     synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;
     synthesis.motion.rest_at_end = synthesis.blend.rest_at_end = finished;
-    synthesis.recognition_samples = options.live_recognition_samples;
+    // The live posteriors, all scored by now, from the regression's reach before the window on, on its clock.
+    FramePosteriors window_posteriors;
+    if (posteriors) {
+      int reach = 0;
+      for (int tap : regression->taps) reach = std::max(reach, std::abs(tap));
+      const double shift = frame_time(first_frame);
+      const long at_start = std::lround((shift - posteriors->first_frame_time()) / 0.01);
+      window_posteriors = posteriors->since(size_t(std::max(0L, at_start - reach - regression->tap_frames)));
+      window_posteriors.first_frame_time -= shift;
+      synthesis.posteriors = &window_posteriors;
+      synthesis.regression = regression;
+    }
     std::vector<std::vector<double>> weights(targets.size());
     std::vector<LipSample> lip;
     if (!timeline.segments.empty() && has_vowel(timeline)) {
@@ -196,11 +228,15 @@ struct StreamingLipSync::Impl {
         while (decision_sample(to) <= available && decision_sample(to) < block_end) ++to;
         if (to > next_frame) {
           phone_source->commit(frame_time(to - 1));
+          if (own_posteriors)
+            own_posteriors->forget_before(size_t(std::max(
+                0.0, (frame_time(to - 1) - options.live_recognition_history - 1 - own_posteriors->first_frame_time()) / 0.01)));
           emit(next_frame, to, 0, out);
         }
       }
       if (block.size() < kBlock) break;
       phone_source->push(block);
+      if (own_posteriors) own_posteriors->push(block);
       block.clear();
       ++blocks;
     }
@@ -213,6 +249,10 @@ struct StreamingLipSync::Impl {
     std::vector<StreamFrame> out;
     if (!block.empty()) phone_source->push(block);
     phone_source->finish();
+    if (own_posteriors) {
+      if (!block.empty()) own_posteriors->push(block);
+      own_posteriors->finish();
+    }
     finished = true;
     const double duration = double(received()) / kAlignSampleRate;
     const size_t frames = size_t(std::floor(duration * options.synthesis.fps + 1e-9)) + 1;

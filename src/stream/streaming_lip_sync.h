@@ -17,10 +17,13 @@
 // search of the audio (as the offline aligner's, per 10 ms frame). Memory is bounded too (the committed
 // phones aside: a few bytes each).
 //
-// Without a transcript, the phones come from phone recognition (align/streaming_recogniser.h) instead, with
-// the same fixed-lag commits and windows (and no transcript to predict the next phones from), each window holding
-// live_recognition_history seconds of committed phones: less accurate, for speech whose words are not known in
-// advance.
+// Without a transcript (English), the lips come from the voice alone as offline (`vocalip animate AUDIO`): regressed
+// from the live phone posteriors (align/live_phone_posteriors.h) by the live lip regression (synth/lip_regression.h,
+// default_live_lip_regression()), whose taps reach ahead only to the newest posterior scored when the frame is
+// decided; the blend weights are fitted on the phones of a fixed-lag phone loop over the same posteriors
+// (align/live_phone_loop.h, committed as the aligner's), with a bilabial at each clear peak of the regression's
+// "closed". Each window holds live_recognition_history seconds before the frame. Japanese: PocketSphinx's phone
+// recognition (align/streaming_recogniser.h) with Japanese phones, synthesised as they are recognised.
 //
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
 #include <cstdint>
@@ -39,16 +42,17 @@ namespace vocalip {
 inline constexpr double kMaxLookahead = 2;  // s
 
 struct StreamOptions {
-  double lookahead = 0.15;  // s, 0 .. kMaxLookahead: frame at t out once the audio to t + lookahead is in
-  double history = 2;       // s of committed phones before the frame that each synthesis window holds
+  double lookahead = 0.15;     // s, 0 .. kMaxLookahead: frame at t out once the audio to t + lookahead is in
+  double history = 2;          // s of committed phones before the frame that each synthesis window holds
   double seam_seconds = 0.05;  // s: how fast a new window's result takes over from the frames already out
   SynthesisOptions synthesis;  // fps, rig targets and the synthesis stage's own options
   AlignerOptions aligner;
   Language recognised_language = Language::English;  // without a transcript: the phones recognised
-  // Without a transcript, each window's expected lips are the mean of this many draws (SynthesisOptions::
-  // recognition_samples, which offline synthesis uses): fewer than offline, since a window is synthesised anew for
-  // every piece of audio.
-  int live_recognition_samples = 8;
+  // Without a transcript, English: the live lip regression (null: default_live_lip_regression()).
+  const LipRegression* live_regression = nullptr;
+  // Without a transcript, English: the phones the blend weights are fitted on. The phone loop over the live
+  // posteriors, or PocketSphinx's phone recognition (measured against each other in the README's "Streaming").
+  enum class LivePhones { Loop, Recogniser } live_phones = LivePhones::Loop;
   // Without a transcript, the s of committed phones before the frame that each window holds, instead of `history`:
   // the window's cost grows with its length, and the expected lips at the frame need less behind it (GRID validation,
   // live height r trajectory / shown: 2 s 0.426 / 0.417, 1 s 0.445 / 0.426, 0.75 s 0.440 / 0.423, 0.5 s 0.434 /

@@ -202,11 +202,20 @@ std::string lip_regression_tsv(const LipRegression& r, std::string_view comment)
   return out;
 }
 
+namespace {
+LipRegression embedded_lip_regression(const char* name) {
+  auto text = embedded_file(name);
+  return text ? parse_lip_regression(*text, name) : LipRegression{};
+}
+}  // namespace
+
 const LipRegression& default_lip_regression() {
-  static const LipRegression regression = [] {
-    auto text = embedded_file("recognition/en_lip_regression.tsv");
-    return text ? parse_lip_regression(*text, "recognition/en_lip_regression.tsv") : LipRegression{};
-  }();
+  static const LipRegression regression = embedded_lip_regression("recognition/en_lip_regression.tsv");
+  return regression;
+}
+
+const LipRegression& default_live_lip_regression() {
+  static const LipRegression regression = embedded_lip_regression("recognition/en_lip_regression_live.tsv");
   return regression;
 }
 

@@ -65,5 +65,9 @@ std::string lip_regression_tsv(const LipRegression& regression, std::string_view
 
 // English: data/recognition/en_lip_regression.tsv, parsed on first use. Empty (no classes) if none is embedded.
 const LipRegression& default_lip_regression();
+// English, live (stream/ without a transcript): data/recognition/en_lip_regression_live.tsv, learnt on the posteriors
+// as a live stream scores them (running cepstral mean), its taps reaching no further ahead than a stream's posteriors
+// do when a frame is decided (training/lip_regression_training.h). Empty if none is embedded.
+const LipRegression& default_live_lip_regression();
 
 }  // namespace vocalip

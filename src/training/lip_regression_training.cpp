@@ -10,11 +10,16 @@
 
 namespace vocalip {
 
-LipRegression lip_regression_layout(std::vector<std::string> classes, int reach, int step) {
+LipRegression lip_regression_layout(std::vector<std::string> classes, int reach, int step, std::optional<int> ahead) {
   if (step < 1 || reach < 0) throw Error("internal: the lip regression's window needs a step of at least 1 frame");
+  if (ahead && *ahead < -reach) throw Error("internal: the lip regression's window reaches ahead less than back");
   LipRegression layout;
   layout.classes = std::move(classes);
-  for (int tap = -reach / step * step; tap <= reach; tap += step) layout.taps.push_back(tap);
+  if (ahead) {
+    for (int tap = *ahead; tap >= -reach + step / 2; tap -= step) layout.taps.insert(layout.taps.begin(), tap);
+  } else {
+    for (int tap = -reach / step * step; tap <= reach; tap += step) layout.taps.push_back(tap);
+  }
   layout.tap_frames = step;
   return layout;
 }
