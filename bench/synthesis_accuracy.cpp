@@ -140,6 +140,8 @@ struct RegressionChoice {
   // Live: how far ahead the taps reach, the ridge, and the s of phones before the frame in each window.
   int live_ahead = kLiveRegressionAheadFrames;
   double live_ridge = kRegressionRidge, live_history = StreamOptions{}.live_recognition_history;
+  double live_seam = StreamOptions{}.seam_seconds;
+  bool live_recogniser_row = true;  // also the live row on PocketSphinx's phones (live_recogniser_row=0: not)
 };
 
 void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, RegressionChoice& regression,
@@ -202,6 +204,10 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.live_ridge = value;
   else if (name == "live_history")
     regression.live_history = value;
+  else if (name == "live_seam")
+    regression.live_seam = value;
+  else if (name == "live_recogniser_row")
+    regression.live_recogniser_row = value != 0;
   else if (name == "target_prior_peaks")
     adaptation.target_prior_peaks = value;
   else if (name == "base_instances_kept")
@@ -497,14 +503,16 @@ int main(int argc, char** argv) {
           stream.live_regression = &live_regression_of.at(&m);
           stream.live_phones = phones;
           stream.live_recognition_history = regression_choice.live_history;
+          stream.seam_seconds = regression_choice.live_seam;
           return from_live_stream(audio_of.at(&t), m, ours, 0.15, stream);
         };
       };
       if (live) {
         voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, phone loop: stream)",
                                live_stream(StreamOptions::LivePhones::Loop)});
-        voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, PocketSphinx's phones)",
-                               live_stream(StreamOptions::LivePhones::Recogniser)});
+        if (regression_choice.live_recogniser_row)
+          voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, PocketSphinx's phones)",
+                                 live_stream(StreamOptions::LivePhones::Recogniser)});
       }
       methods.insert(methods.begin() + 1, voice.begin(), voice.end());
       if (only_live)

@@ -139,7 +139,10 @@ struct StreamingLipSync::Impl {
       }
     }
     // Regressed lips need no phones before the window's history: a long pause before it is cut there.
-    if (posteriors && segments.front().end > since) segments.front().start = std::max(segments.front().start, since);
+    if (posteriors) {
+      while (segments.size() > 1 && segments.front().end <= since + 1e-6) segments.erase(segments.begin());
+      segments.front().start = std::max(segments.front().start, std::min(since, segments.front().end - 1e-3));
+    }
     first_frame = size_t(std::floor(segments.front().start * options.synthesis.fps + 1e-9));
     const double shift = frame_time(first_frame);
     for (PhoneSegment& s : segments) s.start -= shift, s.end -= shift;
