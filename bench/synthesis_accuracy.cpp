@@ -133,14 +133,15 @@ std::string fixed(double v, int digits) {
 // --set NAME=VALUE: one option of "this method" and its ablations, or of
 // training (speaker_balance, max_instances_per_key) or adaptation (target_prior_peaks, base_instances_kept).
 // The lip regression's choices (--set regression_ridge, posterior_scale, regression_reach, regression_step,
-// regression_weight: the share of the regressed lips in the mixed row).
+// regression_weight: the share of the regressed lips in the mixed row), and the live path's (live_ahead, live_ridge,
+// live_history, live_seam, live_closure_threshold; live_recogniser_row=0 leaves out the row on PocketSphinx's phones).
 struct RegressionChoice {
   double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost;
   int reach = kRegressionReachFrames, step = kRegressionStepFrames;
   // Live: how far ahead the taps reach, the ridge, and the s of phones before the frame in each window.
   int live_ahead = kLiveRegressionAheadFrames;
   double live_ridge = kRegressionRidge, live_history = StreamOptions{}.live_recognition_history;
-  double live_seam = StreamOptions{}.seam_seconds;
+  double live_seam = StreamOptions{}.live_seam_seconds, live_closure_threshold = StreamOptions{}.live_closure_threshold;
   bool live_recogniser_row = true;  // also the live row on PocketSphinx's phones (live_recogniser_row=0: not)
 };
 
@@ -206,6 +207,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.live_history = value;
   else if (name == "live_seam")
     regression.live_seam = value;
+  else if (name == "live_closure_threshold")
+    regression.live_closure_threshold = value;
   else if (name == "live_recogniser_row")
     regression.live_recogniser_row = value != 0;
   else if (name == "target_prior_peaks")
@@ -503,7 +506,8 @@ int main(int argc, char** argv) {
           stream.live_regression = &live_regression_of.at(&m);
           stream.live_phones = phones;
           stream.live_recognition_history = regression_choice.live_history;
-          stream.seam_seconds = regression_choice.live_seam;
+          stream.live_seam_seconds = regression_choice.live_seam;
+          stream.live_closure_threshold = regression_choice.live_closure_threshold;
           return from_live_stream(audio_of.at(&t), m, ours, 0.15, stream);
         };
       };

@@ -47,7 +47,11 @@ void check(const StreamOptions& options) {
   if (!(options.history > 0 && options.history <= 60)) fail("stream history must be more than 0 and at most 60 s");
   if (!(options.live_recognition_history > 0 && options.live_recognition_history <= 60))
     fail("stream history without a transcript must be more than 0 and at most 60 s");
-  if (!(options.seam_seconds > 0 && options.seam_seconds <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
+  if (!(options.seam_seconds > 0 && options.seam_seconds <= 10) ||
+      !(options.live_seam_seconds > 0 && options.live_seam_seconds <= 10))
+    fail("stream seam time must be more than 0 and at most 10 s");
+  if (!(options.live_closure_threshold >= 0 && options.live_closure_threshold <= 1))
+    fail("the live closure threshold must be within [0, 1]");
   if (!(options.synthesis.fps >= kMinFps && options.synthesis.fps <= kMaxFps)) {
     std::ostringstream m;
     m << "frame rate " << options.synthesis.fps << " is out of range; give an fps from " << kMinFps << " to " << kMaxFps;
@@ -173,6 +177,7 @@ struct StreamingLipSync::Impl {
       window_posteriors.first_frame_time -= shift;
       synthesis.posteriors = &window_posteriors;
       synthesis.regression = regression;
+      synthesis.regressed_closure_threshold = options.live_closure_threshold;
     }
     std::vector<std::vector<double>> weights(targets.size());
     std::vector<LipSample> lip;
@@ -190,7 +195,7 @@ struct StreamingLipSync::Impl {
       const size_t i = k - first_frame;
       return k >= first_frame && i < lip.size() ? lip[i] : LipSample{};
     };
-    const double decay = std::exp(-1 / (fps * options.seam_seconds));
+    const double decay = std::exp(-1 / (fps * (posteriors ? options.live_seam_seconds : options.seam_seconds)));
     std::vector<double> weight_offset(targets.size(), 0.0);
     LipSample lip_offset;
     if (from > 0) {

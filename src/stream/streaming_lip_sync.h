@@ -53,10 +53,19 @@ struct StreamOptions {
   // Without a transcript, English: the phones the blend weights are fitted on. The phone loop over the live
   // posteriors, or PocketSphinx's phone recognition (measured against each other in the README's "Streaming").
   enum class LivePhones { Loop, Recogniser } live_phones = LivePhones::Loop;
-  // Without a transcript, the s of committed phones before the frame that each window holds, instead of `history`:
-  // the window's cost grows with its length, and the expected lips at the frame need less behind it (GRID validation,
-  // live height r trajectory / shown: 2 s 0.426 / 0.417, 1 s 0.445 / 0.426, 0.75 s 0.440 / 0.423, 0.5 s 0.434 /
-  // 0.419; a 100 ms piece's CPU time falls by a third, README "Streaming").
+  // Without a transcript, English: the seam time and the regressed closures' threshold (SynthesisOptions::
+  // regressed_closure_threshold) instead of seam_seconds and synthesis's. A closure is often found only a window or
+  // two before its frame (the regression sees 90 ms ahead), and a slow seam then keeps the mouth from shutting (GRID
+  // validation, bench/synthesis_accuracy --only-live: a rig's mouth shut at the transcript's p/b/m per speaker, pooled
+  // height r trajectory / shown: seam 0.05 s and threshold 0.3 68.6-98 %, 0.656 / 0.623; 0.02 s 74.3-100 %, 0.659 /
+  // 0.618; threshold 0.2 75-98 %, 0.656 / 0.610; 0.03 s and 0.25 75-100 %, 0.658 / 0.617; both 75-100 %, 0.659 / 0.602,
+  // every speaker but s26 at least 92 %).
+  double live_seam_seconds = 0.02;
+  double live_closure_threshold = 0.2;
+  // Without a transcript, the s of phones before the frame that each window holds, instead of `history`: the
+  // window's cost grows with its length, and the regressed lips need none of it (GRID validation, live height r
+  // trajectory / shown at seam 0.05 s and threshold 0.3: 0.5 s 0.656 / 0.623, 1 s 0.655 / 0.623; with the expected
+  // lips of before, 2 s 0.426 / 0.417, 0.5 s 0.434 / 0.419).
   double live_recognition_history = 0.5;
 };
 
