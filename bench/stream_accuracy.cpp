@@ -1,16 +1,17 @@
 // Streaming lip sync against the offline result of the same audio and text (issue 6): how much the bounded
-// look-ahead costs, with the transcript and without it (phone recognition; against the same offline result). For each utterance, the offline pipeline (Aligner on the whole audio, then synthesize) and
-// the stream (StreamingLipSync fed 100 ms pieces as they would arrive live) give weights at 30 fps; compared
-// over every frame: Pearson correlation and RMSE of the weights (all five targets pooled), of the mouth height
-// the weights show (sum K_n w_n) and of the estimated lip height; phone boundaries: the share of the stream's
-// committed phone starts within 20 / 50 ms of the offline alignment's. Speed: processing time of the stream
-// per second of audio (real-time factor, one core) and per 100 ms piece (mean, max). The look-ahead latency
+// look-ahead costs, with the transcript and without it (lips from the voice alone; against the same offline result). For each
+// utterance, the offline pipeline (Aligner on the whole audio, then synthesize) and the stream (StreamingLipSync fed 100 ms
+// pieces as they would arrive live) give weights at 30 fps; compared over every frame: Pearson correlation and RMSE of the
+// weights (all five targets pooled), of the mouth height the weights show (sum K_n w_n) and of the estimated lip height; phone
+// boundaries: the share of the stream's committed phone starts within 20 / 50 ms of the offline alignment's. Speed: processing
+// time of the stream per second of audio (real-time factor, one core) and per 100 ms piece (mean, max). The look-ahead latency
 // itself is exact by construction: a frame is out when the audio to its time + lookahead is in, plus the
 // processing time of that piece.
 //
 //   stream_accuracy [--grid DIR] [--librivox DIR] [--lookahead S ...] [--only TEXT]
 //
-// --only TEXT runs the rows whose name contains TEXT ("LibriVox", "no text", "s31").
+// --only TEXT runs the rows whose name contains TEXT ("LibriVox", "no text", "s31", "PocketSphinx"). Without text, the
+// stream's phone loop, and the rows with PocketSphinx's phones instead (the lips regressed alike).
 //
 // Sets: GRID s1 held-out sentences (training/grid_corpus.h validation split), speakers s26 and s31 (streamed
 // against offline, so whether a speaker trained the model matters little here),
@@ -31,10 +32,10 @@
 #include "audio/audio.h"
 #include "core/error.h"
 #include "model/default_model.h"
-#include "training/grid_corpus.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/synthesize.h"
 #include "text/english.h"
+#include "training/grid_corpus.h"
 
 namespace {
 
@@ -57,7 +58,8 @@ struct Series {
     for (size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
     ma /= n, mb /= n;
     double sab = 0, saa = 0, sbb = 0;
-    for (size_t i = 0; i < a.size(); ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+    for (size_t i = 0; i < a.size(); ++i)
+      sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
     return sab / std::sqrt(saa * sbb);
   }
   double rmse() const {
@@ -81,7 +83,8 @@ std::vector<double> phone_starts(const Timeline& timeline) {
   return starts;
 }
 
-void measure(const Input& input, double lookahead, bool with_text, Aligner& aligner, Totals& totals) {
+void measure(const Input& input, double lookahead, bool with_text, StreamOptions::LivePhones phones, Aligner& aligner,
+             Totals& totals) {
   const UnitModel& model = default_model();
   const Timeline offline_timeline = aligner.align(input.audio, input.transcript);
   const SynthesisResult offline = synthesize(offline_timeline, model);
@@ -91,9 +94,11 @@ void measure(const Input& input, double lookahead, bool with_text, Aligner& alig
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
   StreamOptions options;
   options.lookahead = lookahead;
+  options.live_phones = phones;
   const auto started = std::chrono::steady_clock::now();
   StreamingLipSync sync = with_text ? StreamingLipSync(model, input.transcript, options) : StreamingLipSync(model, options);
-  totals.processing_seconds -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();  // model loading aside
+  totals.processing_seconds -=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();  // model loading aside
   std::vector<StreamFrame> frames;
   for (size_t i = 0; i < pcm.size(); i += kPiece) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -108,14 +113,16 @@ void measure(const Input& input, double lookahead, bool with_text, Aligner& alig
   totals.processing_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   totals.audio_seconds += input.audio.duration();
   ++totals.utterances;
-  if (frames.size() != offline.weights.frames()) throw Error("internal: stream and offline frame counts differ for " + input.name);
+  if (frames.size() != offline.weights.frames())
+    throw Error("internal: stream and offline frame counts differ for " + input.name);
 
   WeightTrack streamed{offline.weights.fps, offline.weights.targets, std::vector<std::vector<double>>(offline.targets.size())};
   for (const StreamFrame& f : frames)
     for (size_t n = 0; n < f.weights.size(); ++n) streamed.weights[n].push_back(f.weights[n]);
   const LipTrajectory shown = reproduce_lips(streamed, offline.targets);
   for (size_t k = 0; k < frames.size(); ++k) {
-    for (size_t n = 0; n < streamed.weights.size(); ++n) totals.weights.add(streamed.weights[n][k], offline.weights.weights[n][k]);
+    for (size_t n = 0; n < streamed.weights.size(); ++n)
+      totals.weights.add(streamed.weights[n][k], offline.weights.weights[n][k]);
     totals.shown_height.add(shown.samples[k].height, offline.reproduction.samples[k].height);
     totals.lip_height.add(frames[k].lip.height, offline.lip.samples[k].height);
   }
@@ -138,8 +145,8 @@ void print_row(const std::string& set, double lookahead, const Totals& t) {
   if (t.boundaries > 0)
     std::snprintf(boundaries, sizeof boundaries, "%.1f / %.1f %%", 100.0 * double(t.within20) / double(t.boundaries),
                   100.0 * double(t.within50) / double(t.boundaries));
-  std::printf("| %s | %.2f | %zu | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.3f | %.1f / %.1f |\n", set.c_str(),
-              lookahead, t.utterances, t.audio_seconds, t.weights.correlation(), t.weights.rmse(), t.shown_height.correlation(),
+  std::printf("| %s | %.2f | %zu | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.3f | %.1f / %.1f |\n", set.c_str(), lookahead,
+              t.utterances, t.audio_seconds, t.weights.correlation(), t.weights.rmse(), t.shown_height.correlation(),
               t.shown_height.rmse(), t.lip_height.correlation(), boundaries, t.processing_seconds / t.audio_seconds,
               1000 * t.processing_seconds / double(t.pieces), 1000 * t.max_piece_seconds);
   if (t.mismatched) std::printf("(%zu utterances' phone counts differ; their boundaries are left out)\n", t.mismatched);
@@ -149,8 +156,8 @@ void print_row(const std::string& set, double lookahead, const Totals& t) {
 std::vector<Input> grid_inputs(const std::filesystem::path& grid, const std::vector<GridUtteranceId>& ids) {
   std::vector<Input> inputs;
   for (const GridUtteranceId& id : ids) {
-    inputs.push_back({id.speaker + "/" + id.id, load_audio(grid / id.speaker / "audio" / (id.id + ".flac")),
-                      grid_transcript(id.transcript)});
+    inputs.push_back(
+        {id.speaker + "/" + id.id, load_audio(grid / id.speaker / "audio" / (id.id + ".flac")), grid_transcript(id.transcript)});
   }
   return inputs;
 }
@@ -188,10 +195,14 @@ int main(int argc, char** argv) {
   std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--grid" && i + 1 < argc) grid = argv[++i];
-    else if (arg == "--librivox" && i + 1 < argc) librivox = argv[++i];
-    else if (arg == "--lookahead" && i + 1 < argc) lookaheads.push_back(std::stod(argv[++i]));
-    else if (arg == "--only" && i + 1 < argc) only = argv[++i];
+    if (arg == "--grid" && i + 1 < argc)
+      grid = argv[++i];
+    else if (arg == "--librivox" && i + 1 < argc)
+      librivox = argv[++i];
+    else if (arg == "--lookahead" && i + 1 < argc)
+      lookaheads.push_back(std::stod(argv[++i]));
+    else if (arg == "--only" && i + 1 < argc)
+      only = argv[++i];
     else {
       std::fprintf(stderr, "usage: %s [--grid DIR] [--librivox DIR] [--lookahead S ...] [--only TEXT]\n", argv[0]);
       return 2;
@@ -203,25 +214,33 @@ int main(int argc, char** argv) {
       std::string name;
       std::vector<Input> inputs;
     };
-    std::vector<Set> sets = {{"GRID s1 held-out sentences", grid_inputs(grid, grid_utterances(grid, GridSplit::ValidationSentences))},
-                             {"GRID s31", grid_inputs(grid, grid_speaker_utterances(grid, "s31"))},
-                             {"GRID s26", grid_inputs(grid, grid_speaker_utterances(grid, "s26"))},
-                             {"LibriVox, 5 utterances joined", librivox_input(librivox)}};
-    std::printf("| set | look-ahead s | utterances | audio s | weights r | weights RMSE | shown height r | shown height RMSE | "
-                "lip height r | phone starts within 20 / 50 ms | real-time factor | ms per 100 ms piece (mean / max) |\n");
+    std::vector<Set> sets = {
+        {"GRID s1 held-out sentences", grid_inputs(grid, grid_utterances(grid, GridSplit::ValidationSentences))},
+        {"GRID s31", grid_inputs(grid, grid_speaker_utterances(grid, "s31"))},
+        {"GRID s26", grid_inputs(grid, grid_speaker_utterances(grid, "s26"))},
+        {"LibriVox, 5 utterances joined", librivox_input(librivox)}};
+    std::printf(
+        "| set | look-ahead s | utterances | audio s | weights r | weights RMSE | shown height r | shown height RMSE | "
+        "lip height r | phone starts within 20 / 50 ms | real-time factor | ms per 100 ms piece (mean / max) |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     Aligner aligner;
-    for (bool with_text : {true, false})
+    // Without text: the stream's phone loop, and PocketSphinx's phones instead (StreamOptions::live_phones).
+    using LivePhones = StreamOptions::LivePhones;
+    const std::vector<std::pair<std::string, LivePhones>> variants = {
+        {"", LivePhones::Loop},
+        {", no text (voice only)", LivePhones::Loop},
+        {", no text (voice only, PocketSphinx's phones)", LivePhones::Recogniser}};
+    for (size_t v = 0; v < variants.size(); ++v)
       for (double lookahead : lookaheads)
         for (const Set& set : sets) {
-          const std::string name = set.name + (with_text ? "" : ", no text (phone recognition)");
+          const std::string name = set.name + variants[v].first;
           if (name.find(only) == std::string::npos) continue;
           if (set.inputs.empty()) {
             std::printf("| %s | (no data) |\n", name.c_str());
             continue;
           }
           Totals totals;
-          for (const Input& input : set.inputs) measure(input, lookahead, with_text, aligner, totals);
+          for (const Input& input : set.inputs) measure(input, lookahead, v == 0, variants[v].second, aligner, totals);
           print_row(name, lookahead, totals);
         }
   } catch (const Error& e) {

@@ -306,7 +306,7 @@ int main(int argc, char** argv) {
         report(programs.size() == 1 ? std::string(what) : std::string(what) + ", " + programs[p], results[p]);
     };
     if (only.empty() || only == "text") rows("with the transcript", text);
-    if (only.empty() || only == "no-text") rows("without (phone recognition)", {});
+    if (only.empty() || only == "no-text") rows("without (voice only)", {});
     std::printf("\nload average %s at the end\n", load_average().c_str());
     std::filesystem::remove(text);
   } catch (const Error& e) {

@@ -115,8 +115,8 @@ TEST(LivePhoneLoop, IsTheOfflineLoopWhenNothingIsCommittedEarly) {
   }
 }
 
-// Committed with a fixed lag as a stream does: contiguous phones that never change once committed, close to the
-// offline loop's (speech where it has speech).
+// Committed with a fixed lag as a stream does: contiguous phones that never change once committed, none shorter than
+// the loop allows, close to the offline loop's (speech where it has speech).
 TEST(LivePhoneLoop, CommitsAtAFixedLagAndNeverChangesWhatItCommitted) {
   VOCALIP_REQUIRE_SHARED_DATA("grid");
   const Audio audio = grid_held_out(3);
@@ -147,6 +147,10 @@ TEST(LivePhoneLoop, CommitsAtAFixedLagAndNeverChangesWhatItCommitted) {
     EXPECT_EQ(phones.segments[i].start, phones.segments[i - 1].end);
     EXPECT_NE(phones.segments[i].phone, phones.segments[i - 1].phone);
   }
+  // One path of the loop, committed pieces and all: every phone at least its least length (no fragment where a
+  // later best path disagreed with a commit).
+  for (const PhoneSegment& s : phones.segments)
+    EXPECT_GE(s.end - s.start, kPhoneLoopMinimumFrames * 0.01 - 1e-9) << s.phone << " at " << s.start;
   LivePhonePosteriors scorer;
   const Timeline offline = phone_loop_timeline(scorer.score(audio), audio.duration());
   auto speech_at = [](const std::vector<PhoneSegment>& segments, double t) {

@@ -86,19 +86,33 @@ struct LivePhoneLoop::Impl {
     }
   }
 
-  // The class of every frame from `from` to the newest on the best path to the newest frame: ending in the last
+  // The state (class x kStates + state) at frame `to` of the path that reaches `state` at the newest frame.
+  size_t trace(size_t state, size_t to) const {
+    size_t c = state / kStates;
+    int s = int(state % kStates);
+    for (size_t f = stepped - 1; f > to; --f) {
+      const unsigned char how = from_state[f - oldest][c * kStates + size_t(s)];
+      if (how == 1)
+        --s;
+      else if (how == 2)
+        c = entered_from[f - oldest], s = kStates - 1;
+    }
+    return c * kStates + size_t(s);
+  }
+
+  // The state of every frame from `from` to the newest on the best path to the newest frame: ending in the last
   // state of a phone once the audio has ended (as phone_loop.cpp), in any state before.
   std::vector<size_t> best_path(size_t from) const {
-    std::vector<size_t> label;
-    if (stepped <= from) return label;
+    std::vector<size_t> path;
+    if (stepped <= from) return path;
     size_t best = finished ? kStates - 1 : 0;
     for (size_t i = 0; i < cost.size(); ++i)
       if ((!finished || int(i % kStates) == kStates - 1) && cost[i] < cost[best]) best = i;
     size_t c = best / kStates;
     int s = int(best % kStates);
-    label.resize(stepped - from);
+    path.resize(stepped - from);
     for (size_t f = stepped; f-- > from;) {
-      label[f - from] = c;
+      path[f - from] = c * kStates + size_t(s);
       if (f == 0 || f == from) break;
       const unsigned char how = from_state[f - oldest][c * kStates + size_t(s)];
       if (how == 1)
@@ -106,20 +120,29 @@ struct LivePhoneLoop::Impl {
       else if (how == 2)
         c = entered_from[f - oldest], s = kStates - 1;
     }
-    return label;
+    return path;
   }
 
-  // Appends the phones of frames [committed_frames, frames) on the path to `entries`.
-  void append(std::vector<Entry>& entries, const std::vector<size_t>& label, size_t frames) const {
+  // Appends the phones of frames [committed_frames, frames) on the path (states from committed_frames on) to `entries`.
+  void append(std::vector<Entry>& entries, const std::vector<size_t>& path, size_t frames) const {
     for (size_t f = committed_frames; f < frames; ++f) {
-      const std::string& phone = phone_of_class[label[f - committed_frames]];
+      const std::string& phone = phone_of_class[path[f - committed_frames] / kStates];
       if (entries.empty() || entries.back().phone != phone) entries.push_back({phone, frame_time(f)});
     }
   }
 
   void commit_frames(size_t frames) {
     if (frames <= committed_frames) return;
-    append(committed, best_path(committed_frames), frames);
+    const std::vector<size_t> path = best_path(committed_frames);
+    append(committed, path, frames);
+    // Fixed-lag decision: only the paths through the committed state at the last committed frame go on, so that
+    // later phones continue the committed ones (a phone committed in its first frames is completed to its least
+    // length, never left as a fragment where a later best path disagrees).
+    if (frames < stepped) {
+      const size_t kept = path[frames - 1 - committed_frames];
+      for (size_t i = 0; i < cost.size(); ++i)
+        if (std::isfinite(cost[i]) && trace(i, frames - 1) != kept) cost[i] = INFINITY;
+    }
     committed_frames = frames;
     // Back pointers are needed only from the first uncommitted frame on.
     while (oldest < committed_frames) from_state.pop_front(), entered_from.pop_front(), ++oldest;

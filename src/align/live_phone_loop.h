@@ -2,11 +2,13 @@
 // Phones of a live stream without a transcript, from its live phone posteriors (live_phone_posteriors.h): the loop of
 // phone_loop.h (Viterbi over the context-independent phones, each at least kPhoneLoopMinimumFrames long, a cost for
 // every phone entered) run frame by frame as the posteriors come. The best partial path to the newest frame is the
-// timeline so far; commit() fixes it up to a time (a fixed-lag decision, as StreamingAligner's), and a later path
-// that disagrees with the committed frames is followed only after them. English phones (ARPAbet; silence and the
+// timeline so far; commit() fixes it up to a time (a fixed-lag decision, as StreamingAligner's): from then on only
+// the paths through the committed state at that time go on, so the committed phones and those after them are one path
+// of the loop, every phone at least its least length. English phones (ARPAbet; silence and the
 // noise models are pauses). The posteriors stay readable (posteriors()) for the lips regressed from them.
 //
-// Cost per 10 ms frame: the loop's phones x states, and a trace back over the frames not yet committed. Memory: the
+// Cost per 10 ms frame: the loop's phones x states; per commit or read, a trace back over the frames not yet committed
+// (a commit: from every state). Memory: the
 // committed phones, the uncommitted frames' back pointers and keep_seconds of posteriors behind the committed time.
 #include <memory>
 
