@@ -57,9 +57,8 @@ struct StreamOptions {
   // regressed_closure_threshold) instead of seam_seconds and synthesis's. A closure is often found only a window or
   // two before its frame (the regression sees 90 ms ahead), and a slow seam then keeps the mouth from shutting (GRID
   // validation, bench/synthesis_accuracy --only-live: a rig's mouth shut at the transcript's p/b/m per speaker, pooled
-  // height r trajectory / shown: seam 0.05 s and threshold 0.3 68.6-98 %, 0.656 / 0.623; 0.02 s 74.3-100 %, 0.659 /
-  // 0.618; threshold 0.2 75-98 %, 0.656 / 0.610; 0.03 s and 0.25 75-100 %, 0.658 / 0.617; both 75-100 %, 0.659 / 0.602,
-  // every speaker but s26 at least 92 %).
+  // height r trajectory / shown: seam 0.05 s and threshold 0.3 68.6-100 %, 0.656 / 0.621; 0.03 s and 0.25 68.8-100 %,
+  // 0.658 / 0.616; 0.02 s and 0.2 75-100 %, 0.659 / 0.600, every speaker but s26 at least 92 %).
   double live_seam_seconds = 0.02;
   double live_closure_threshold = 0.2;
   // Without a transcript, the s of phones before the frame that each window holds, instead of `history`: the
