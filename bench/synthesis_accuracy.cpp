@@ -63,8 +63,8 @@
 #include <vector>
 
 #include "align/aligner.h"
-#include "align/phone_loop.h"
 #include "align/live_phone_posteriors.h"
+#include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "capture/video_capture.h"
@@ -529,7 +529,7 @@ int main(int argc, char** argv) {
     // adaptation sets keep theirs in their videos and are left out). Closure is still at the transcript's p/b/m.
     std::map<const Timeline*, std::filesystem::path> audio_of;
     std::map<const Timeline*, Timeline> recognised;
-    std::map<const UnitModel*, PhoneConfusion> confusion_of;  // a fold's confusions, counted without its left-out speaker
+    std::map<const UnitModel*, PhoneConfusion> confusion_of;       // a fold's confusions, counted without its left-out speaker
     std::map<const UnitModel*, LipRegression> live_regression_of;  // likewise the live regression
     bool same_confusion = false;
     SynthesisOptions as_recognised = ours;
@@ -559,7 +559,8 @@ int main(int argc, char** argv) {
         const std::map<std::string, LipRegressionSums> live_sums = lip_regression_sums(
             grid, training, model.speakers, [&](const Audio& a) { return live_scorer.score(a); },
             [&](const std::vector<std::string>& classes) {
-              return lip_regression_layout(classes, regression_choice.reach, regression_choice.step, regression_choice.live_ahead);
+              return lip_regression_layout(classes, regression_choice.reach, regression_choice.step,
+                                           regression_choice.live_ahead);
             });
         live_regression_of[&model] = lip_regression_without(live_sums, "", regression_choice.live_ridge);
         for (const auto& [speaker, fold_model] : fold_models)
@@ -616,7 +617,8 @@ int main(int argc, char** argv) {
       }
       methods.insert(methods.begin() + 1, voice.begin(), voice.end());
       if (only_live)
-        std::erase_if(methods, [](const Method& m) { return m.name != "this method" && m.name.rfind("voice only, live", 0) != 0; });
+        std::erase_if(methods,
+                      [](const Method& m) { return m.name != "this method" && m.name.rfind("voice only, live", 0) != 0; });
     }
     if (compared)
       methods.insert(methods.begin() + 2,
