@@ -59,6 +59,31 @@ TEST(VoiceOnlyBadInput, TelephoneRateAudioIsRecognisedWithAWarningThatCleanSpeec
   EXPECT_FALSE(nlohmann::json::parse(wide.out).at("low_confidence").get<bool>());
 }
 
+// The stream without a transcript warns of narrow-band audio too, once, from its first seconds; wideband gets no warning.
+TEST(VoiceOnlyBadInput, TheLiveStreamWarnsOfTelephoneRateAudio) {
+  TempDir dir;
+  const std::filesystem::path narrow = dir / "hello8k.raw", wide = dir / "hello.raw";
+  ASSERT_EQ(run_shell("sox " + quoted(kExampleAudio) + " -r 8000 -t wav - | sox -t wav - -r 16000 -c 1 -b 16 -e signed-integer " +
+                      quoted(narrow))
+                .exit_code,
+            0);
+  ASSERT_EQ(run_shell("sox " + quoted(kExampleAudio) + " -r 16000 -c 1 -b 16 -e signed-integer " + quoted(wide)).exit_code, 0);
+  const CommandResult telephone = run_shell(std::string("'") + VOCALIP_CLI_PATH + "' stream --format csv < " + quoted(narrow));
+  ASSERT_EQ(telephone.exit_code, 0) << telephone.err;
+  EXPECT_EQ(lines(telephone.err), 1u) << telephone.err;
+  EXPECT_NE(telephone.err.find("vocalip: warning: the audio has next to nothing above 4 kHz"), std::string::npos)
+      << telephone.err;
+  EXPECT_GT(lines(telephone.out), 200u);  // still animated: 8 s at 30 fps
+  const CommandResult wideband = run_shell(std::string("'") + VOCALIP_CLI_PATH + "' stream --format csv < " + quoted(wide));
+  ASSERT_EQ(wideband.exit_code, 0) << wideband.err;
+  EXPECT_EQ(wideband.err, "");
+  const CommandResult with_text =
+      run_shell(std::string("'") + VOCALIP_CLI_PATH + "' stream --format csv --text-file " +
+                quoted(std::filesystem::path(VOCALIP_SOURCE_DIR) / "examples/hello.txt") + " < " + quoted(narrow));
+  ASSERT_EQ(with_text.exit_code, 0) << with_text.err;
+  EXPECT_EQ(with_text.err.find("narrow band"), std::string::npos) << with_text.err;
+}
+
 TEST(VoiceOnlyBadInput, CleanGridSpeechGetsNoWarning) {
   VOCALIP_REQUIRE_SHARED_DATA("grid/manifest.tsv");
   for (const char* speaker : {"s1", "s2", "s3", "s5", "s26", "s31"}) {  // each speaker's first recording
@@ -121,7 +146,8 @@ TEST(VoiceOnlyBadInput, NoiseIntoTheLiveStreamIsTheMouthAtRest) {
   TempDir dir;
   for (const char* noise : {"whitenoise vol 0.002", "whitenoise vol 0.05", "pinknoise vol 0.1", "brownnoise vol 0.3",
                             "whitenoise vol 0.3", "pinknoise vol 0.3"}) {
-    const bool loud = std::string(noise).find("vol 0.3") != std::string::npos && std::string(noise).find("brown") == std::string::npos;
+    const bool loud =
+        std::string(noise).find("vol 0.3") != std::string::npos && std::string(noise).find("brown") == std::string::npos;
     const std::filesystem::path raw = dir / "noise.raw";
     ASSERT_EQ(run_shell("sox -R -n -r 16000 -c 1 -b 16 -e signed-integer " + quoted(raw) + " synth 2 " + noise).exit_code, 0);
     const CommandResult result = run_shell(std::string("'") + VOCALIP_CLI_PATH + "' stream --format csv < " + quoted(raw));

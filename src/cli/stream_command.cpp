@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "align/phone_recognition.h"
+#include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
 #include "stream/streaming_lip_sync.h"
@@ -32,8 +34,11 @@ struct StreamCommandOptions {
   std::string vmc_names = "vrm0";
 };
 
-void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv,
-                  VmcSender* vmc) {
+// Without a transcript, the first seconds of the stream say whether it is narrow band (telephone audio), as
+// `animate AUDIO` judges a whole file: warned once, on stderr, when they have been heard (or at the end).
+constexpr double kNarrowBandCheckSeconds = 3;
+
+void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv, VmcSender* vmc) {
   for (const StreamFrame& f : frames) {
     if (vmc) vmc->send(f);
     if (csv) {
@@ -51,7 +56,9 @@ void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std:
 
 int run_stream(const StreamCommandOptions& options) {
   if (isatty(STDIN_FILENO))
-    throw Error("stream reads raw 16 kHz mono 16-bit PCM on stdin; pipe it in, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | vocalip stream ...");
+    throw Error(
+        "stream reads raw 16 kHz mono 16-bit PCM on stdin; pipe it in, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 - | "
+        "vocalip stream ...");
   if (options.vmc.empty() && options.vmc_names != "vrm0") throw Error("--vmc-names goes with --vmc HOST:PORT");
   const ChosenModel chosen_model(options.model);
   StreamOptions stream_options;
@@ -72,6 +79,13 @@ int run_stream(const StreamCommandOptions& options) {
     std::printf(",width,height\n");
     std::fflush(stdout);
   }
+  Audio heard;  // the first kNarrowBandCheckSeconds, while the narrow-band check waits for them
+  bool checked = with_text;
+  auto check_narrow_band = [&] {
+    if (!checked && narrow_band(heard)) warn(kNarrowBandWarning, false);
+    checked = true;
+    heard.samples = {};
+  };
   std::vector<unsigned char> bytes(8192);
   std::vector<std::int16_t> samples;
   bool odd = false;  // a byte of the next sample is waiting for its partner
@@ -90,11 +104,15 @@ int run_stream(const StreamCommandOptions& options) {
       odd = !odd;
     }
     write_frames(sync.push(samples), targets, csv, vmc ? &*vmc : nullptr);
+    if (!checked) {
+      for (std::int16_t v : samples) heard.samples.push_back(float(v) / 32768.0f);
+      if (heard.duration() >= kNarrowBandCheckSeconds) check_narrow_band();
+    }
   }
-  if (odd)
-    throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
+  if (odd) throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
   if (sync.received_seconds() == 0)
     throw Error("no audio on stdin; pipe in raw 16 kHz mono s16le PCM, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 -");
+  check_narrow_band();
   write_frames(sync.finish(), targets, csv, vmc ? &*vmc : nullptr);
   return 0;
 }
@@ -104,8 +122,10 @@ int run_stream(const StreamCommandOptions& options) {
 Run add_stream_command(CLI::App& app) {
   auto options = std::make_shared<StreamCommandOptions>();
   CLI::App* command = app.add_subcommand(
-      "stream", "Live lip sync: raw 16 kHz mono s16le PCM on stdin -> one line of weights per frame on stdout, with a bounded look-ahead");
-  auto* text = command->add_option("--text", options->input.text, "Transcript (without one, phones are recognised: less accurate)");
+      "stream",
+      "Live lip sync: raw 16 kHz mono s16le PCM on stdin -> one line of weights per frame on stdout, with a bounded look-ahead");
+  auto* text =
+      command->add_option("--text", options->input.text, "Transcript (without one, phones are recognised: less accurate)");
   auto* text_file = command->add_option("--text-file", options->input.text_file, "Transcript file (UTF-8)");
   text->excludes(text_file);
   command->add_option("--lang", options->input.lang, kLanguageHelp)->check(CLI::IsMember({"en", "ja", "auto"}));
@@ -118,8 +138,9 @@ Run add_stream_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--vmc", options->vmc,
                       "Also send each frame to a VTuber app over the VMC protocol (OSC/UDP), e.g. 127.0.0.1:39539");
-  command->add_option("--vmc-names", options->vmc_names,
-                      "Blend shapes for a i u e o over VMC: vrm0 (A I U E O), vrm1 (aa ih ou ee oh) or NAME,NAME,...")
+  command
+      ->add_option("--vmc-names", options->vmc_names,
+                   "Blend shapes for a i u e o over VMC: vrm0 (A I U E O), vrm1 (aa ih ou ee oh) or NAME,NAME,...")
       ->capture_default_str();
   return [command, options] { return command->parsed() ? run_stream(*options) : -1; };
 }
