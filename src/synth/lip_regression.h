@@ -48,7 +48,9 @@ RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegressio
 // Closures found by the regression: how high a peak of "closed" must be, how far apart two must be, and how long the
 // bilabial segment made of one is. The threshold was chosen on the GRID validation folds (bench/synthesis_accuracy
 // --voice-only, a rig's mouth shut at the transcript's p/b/m, per speaker; pooled shown height r): none 38-83 %,
-// 0.649; 0.5 62-98 %, 0.648; 0.4 69-100 %, 0.646; 0.3 81-100 %, 0.643.
+// 0.649; 0.5 62-98 %, 0.648; 0.4 69-100 %, 0.646; 0.3 81-100 %, 0.643 (with the mean over
+// instances: 0.3 85.7-100 %, 0.643; 0.25 87.5-100 %, 0.632; 0.2 93.8-100 %, 0.618: every speaker
+// above 90 % costs 0.025 of r).
 inline constexpr double kRegressedClosureThreshold = 0.3;
 inline constexpr double kRegressedClosureSpacingSeconds = 0.1;
 inline constexpr double kRegressedClosureSeconds = 0.06;
