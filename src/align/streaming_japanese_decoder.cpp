@@ -4,94 +4,62 @@
 #include <cmath>
 
 #include "align/acoustic_model.h"
+#include "align/live_phone_posteriors.h"
 #include "core/error.h"
 
 namespace vocalip {
 
 struct StreamingJapaneseDecoder::Impl {
-  align::AcousticModel model;
+  LivePhonePosteriors posteriors;
   const JapanesePhoneClasses& classes;
   JapanesePhoneSearch search;
-  std::vector<align::PhoneHmm> hmms;
-  std::vector<int> senones;
-  FramePosteriors kept;   // the posteriors from frame first_kept on (kept.first_frame_time is frame 0's time)
-  size_t first_kept = 0;  // frame of kept's first row
-  size_t scored = 0;      // posterior frames so far
-  size_t reach;           // frames either side that a frame's features read
+  size_t reach;  // frames either side that a frame's features read
   size_t committed_frame = 0;
   double committed_until = 0;
   std::vector<PhoneSegment> committed;  // ends set as the next one starts
-  std::vector<double> log_likelihood;
   bool finished = false;
 
   Impl(const AlignerOptions& options, const JapanesePhoneClasses& c, const JapaneseDecoderOptions& decoder)
-      : model(acoustic_model_directory(options)), classes(c), search(c, decoder), reach(size_t(japanese_class_reach(c))) {
-    kept.classes = model.phone_names();
-    kept.first_frame_time = model.window_centre_offset();
-    kept.frame_seconds = align::kFrameSeconds;
-    for (int p = 0; p < int(kept.classes.size()); ++p) {
-      hmms.push_back(model.context_independent_hmm(p));
-      senones.insert(senones.end(), hmms.back().senones.begin(), hmms.back().senones.end());
-    }
-    log_likelihood.resize(kept.classes.size());
-    model.start_live();
-  }
-
-  // As PhonePosteriorScorer: the softmax of each phone's best state log-likelihood.
-  void on_frame(const std::int16_t* costs) {
-    double best = -INFINITY;
-    for (size_t p = 0; p < hmms.size(); ++p) {
-      int cost = costs[hmms[p].senones[0]];
-      for (int senone : hmms[p].senones) cost = std::min<int>(cost, costs[senone]);
-      log_likelihood[p] = -cost * align::kScoreUnitNats;
-      best = std::max(best, log_likelihood[p]);
-    }
-    double total = 0;
-    for (double& l : log_likelihood) total += (l = std::exp(l - best));
-    for (double l : log_likelihood) kept.values.push_back(float(l / total));
-    ++scored;
-  }
+      : posteriors(options), classes(c), search(c, decoder), reach(size_t(japanese_class_reach(c))) {}
 
   // Frame f's class scores from the posteriors so far: the window of rows its features read, the frames before the
   // stream's start or after the last scored one repeating the first or last, as japanese_class_features pads a
   // whole recording.
   std::vector<double> scores_of(size_t f) const {
-    const size_t width = kept.classes.size();
+    const size_t width = posteriors.classes().size();
     FramePosteriors window;
-    window.classes = kept.classes;
+    window.classes = posteriors.classes();
     window.values.reserve((2 * reach + 1) * width);
     for (long q = long(f) - long(reach); q <= long(f + reach); ++q) {
-      const size_t frame = size_t(std::clamp(q, long(first_kept), long(scored) - 1));
-      const float* row = &kept.values[(frame - first_kept) * width];
+      const float* row = posteriors.frame(size_t(std::clamp(q, long(posteriors.first_kept()), long(scored()) - 1)));
       window.values.insert(window.values.end(), row, row + width);
     }
     return japanese_class_scores(window, classes, reach, reach + 1);
   }
+  size_t scored() const { return posteriors.frames(); }
 
   // Searches every frame whose features' posteriors have all come (all of them once the audio has ended).
   void search_ready() {
-    while (search.frames() < scored && (finished || search.frames() + reach < scored))
+    while (search.frames() < scored() && (finished || search.frames() + reach < scored()))
       search.advance(scores_of(search.frames()).data());
     // Keep what frames still to be searched read (the stream's first frame stands in before it).
-    const size_t needed = search.frames() > reach ? search.frames() - reach : 0;
-    if (needed > first_kept + 200) {
-      kept.values.erase(kept.values.begin(), kept.values.begin() + long((needed - first_kept) * kept.classes.size()));
-      first_kept = needed;
-    }
+    posteriors.forget_before(search.frames() > reach ? search.frames() - reach : 0);
   }
 
   // Where frame f's span begins: halfway from the frame before (0 for frame 0).
-  double boundary(size_t f) const { return f == 0 ? 0 : kept.first_frame_time + (double(f) - 0.5) * kept.frame_seconds; }
+  double boundary(size_t f) const {
+    return f == 0 ? 0 : posteriors.first_frame_time() + (double(f) - 0.5) * align::kFrameSeconds;
+  }
 
   // The best path from the committed frame on, to the last scored posterior frame: the frames whose features still
   // wait for posteriors searched provisionally on those so far (as if the audio ended there), in a copy of the search.
   std::vector<PhoneSegment> provisional() const {
     JapanesePhoneSearch ahead = search;
-    while (ahead.frames() < scored) ahead.advance(scores_of(ahead.frames()).data());
-    return japanese_segments(ahead.best_path(committed_frame, finished), committed_frame, kept.first_frame_time,
-                             kept.frame_seconds, classes);
+    while (ahead.frames() < scored()) ahead.advance(scores_of(ahead.frames()).data());
+    return japanese_segments(ahead.best_path(committed_frame, finished), committed_frame, posteriors.first_frame_time(),
+                             align::kFrameSeconds, classes);
   }
-  double provisional_until() const { return boundary(scored); }
+  double provisional_until() const { return boundary(scored()); }
 };
 
 StreamingJapaneseDecoder::StreamingJapaneseDecoder(const AlignerOptions& options, const JapanesePhoneClasses& classes,
@@ -102,15 +70,14 @@ StreamingJapaneseDecoder::~StreamingJapaneseDecoder() = default;
 void StreamingJapaneseDecoder::push(std::span<const std::int16_t> samples) {
   Impl& s = *impl_;
   if (s.finished) throw Error("internal: audio pushed into a stream after its end");
-  s.model.feed_live(
-      samples, [&]() -> const std::vector<int>& { return s.senones; }, [&](const std::int16_t* costs) { s.on_frame(costs); });
+  s.posteriors.push(samples);
   s.search_ready();
 }
 
 void StreamingJapaneseDecoder::finish() {
   Impl& s = *impl_;
   if (s.finished) return;
-  s.model.end_live([&]() -> const std::vector<int>& { return s.senones; }, [&](const std::int16_t* costs) { s.on_frame(costs); });
+  s.posteriors.finish();
   s.finished = true;
   s.search_ready();
   commit(scored_until());

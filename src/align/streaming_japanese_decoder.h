@@ -1,6 +1,6 @@
 #pragma once
 // Japanese phones of a live stream without a transcript (`vocalip stream --lang ja`): the English phone posteriors
-// from the senone scorer's live front end (AcousticModel::feed_live: a running cepstral mean), scored as Japanese
+// of the live front end (live_phone_posteriors.h: a running cepstral mean), scored as Japanese
 // phone classes and searched frame by frame by the offline decoder's search (japanese_phone_decoder.h). A frame is
 // searched once the posteriors its features read have come (japanese_class_reach: 120 ms later); the phones after it,
 // up to the last posterior frame, are searched provisionally in a copy of the search, on the posteriors so far (as
