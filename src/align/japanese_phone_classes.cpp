@@ -1,7 +1,6 @@
 #include "align/japanese_phone_classes.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,24 +12,6 @@
 #include "core/tsv.h"
 
 namespace vocalip {
-namespace {
-
-double number(const std::string& field, const std::string& where) {
-  double value = 0;
-  auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
-  if (error != std::errc() || end != field.data() + field.size() || !std::isfinite(value))
-    throw Error(where + ": '" + field + "' is not a number");
-  return value;
-}
-
-std::string formatted(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-}  // namespace
-
 int japanese_class_reach(const JapanesePhoneClasses& model) {
   int reach = 0;
   for (int tap : model.taps) reach = std::max(reach, std::abs(tap));
@@ -106,13 +87,13 @@ JapanesePhoneClasses parse_japanese_phone_classes(std::string_view tsv, std::str
       m.names.push_back(row.fields[1]);
       m.phones.push_back(row.fields[2]);
       std::vector<double> w;
-      for (size_t i = 3; i < row.fields.size(); ++i) w.push_back(number(row.fields[i], where));
+      for (size_t i = 3; i < row.fields.size(); ++i) w.push_back(tsv_number(row.fields[i], where));
       m.coefficients.push_back(std::move(w));
       continue;
     }
     if (key == "transition") {
       if (row.fields.size() != 4) fail("a transition is FROM TO LOG-PROBABILITY");
-      const double logp = number(row.fields[3], where);
+      const double logp = tsv_number(row.fields[3], where);
       if (logp > 0) fail("a log probability must be at most 0, not " + row.fields[3]);
       if (!transitions.emplace(std::pair(row.fields[1], row.fields[2]), std::pair(logp, row.line)).second)
         fail("transition " + row.fields[1] + " -> " + row.fields[2] + " is given twice");
@@ -126,7 +107,7 @@ JapanesePhoneClasses parse_japanese_phone_classes(std::string_view tsv, std::str
     } else if (key == "taps" || key == "tap_frames") {
       std::vector<int> values;
       for (size_t i = 1; i < row.fields.size(); ++i) {
-        const double v = number(row.fields[i], where);
+        const double v = tsv_number(row.fields[i], where);
         if (v != std::floor(v) || std::abs(v) > 1000) fail(key + " must be whole numbers of frames, at most 1000");
         values.push_back(int(v));
       }
@@ -139,7 +120,7 @@ JapanesePhoneClasses parse_japanese_phone_classes(std::string_view tsv, std::str
         m.tap_frames = values[0];
     } else if (key == "floor") {
       if (row.fields.size() != 2) fail("floor must be one number");
-      m.floor = number(row.fields[1], where);
+      m.floor = tsv_number(row.fields[1], where);
       if (!(m.floor > 0 && m.floor < 1)) fail("floor must be between 0 and 1");
       for (const char* needed : {"inputs", "taps", "tap_frames"})
         if (!seen.count(needed)) fail(std::string("floor before the ") + needed + " row");
@@ -167,26 +148,22 @@ JapanesePhoneClasses parse_japanese_phone_classes(std::string_view tsv, std::str
 }
 
 std::string japanese_phone_classes_tsv(const JapanesePhoneClasses& m, std::string_view comment) {
-  std::string out;
-  for (size_t from = 0; !comment.empty() && from <= comment.size();) {
-    const size_t to = std::min(comment.find('\n', from), comment.size());
-    out += "# " + std::string(comment.substr(from, to - from)) + "\n";
-    from = to + 1;
-  }
+  std::string out = tsv_comment(comment);
   out += "inputs";
   for (const std::string& c : m.inputs) out += "\t" + c;
   out += "\ntaps";
   for (int t : m.taps) out += "\t" + std::to_string(t);
-  out += "\ntap_frames\t" + std::to_string(m.tap_frames) + "\nfloor\t" + formatted(m.floor) + "\n";
+  out += "\ntap_frames\t" + std::to_string(m.tap_frames) + "\nfloor\t" + tsv_number_text(m.floor) + "\n";
   for (size_t k = 0; k < m.names.size(); ++k) {
     out += "class\t" + m.names[k] + "\t" + m.phones[k];
-    for (double v : m.coefficients[k]) out += "\t" + formatted(v);
+    for (double v : m.coefficients[k]) out += "\t" + tsv_number_text(v);
     out += "\n";
   }
   const size_t n = m.names.size();
   for (size_t a = 0; a < n; ++a)
     for (size_t b = 0; b < n; ++b)
-      if (a != b) out += "transition\t" + m.names[a] + "\t" + m.names[b] + "\t" + formatted(m.transitions[a * n + b]) + "\n";
+      if (a != b)
+        out += "transition\t" + m.names[a] + "\t" + m.names[b] + "\t" + tsv_number_text(m.transitions[a * n + b]) + "\n";
   return out;
 }
 

@@ -1,5 +1,12 @@
 #include "core/tsv.h"
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+
 namespace vocalip {
 
 std::vector<TsvRow> parse_tsv(std::string_view text) {
@@ -39,6 +46,30 @@ std::vector<std::string> split_words(std::string_view text) {
     if (i > start) words.emplace_back(text.substr(start, i - start));
   }
   return words;
+}
+
+double tsv_number(std::string_view field, std::string_view where) {
+  double value = 0;
+  auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
+  if (error != std::errc() || end != field.data() + field.size() || !std::isfinite(value))
+    throw Error(std::string(where) + ": '" + std::string(field) + "' is not a number");
+  return value;
+}
+
+std::string tsv_number_text(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+std::string tsv_comment(std::string_view comment) {
+  std::string out;
+  for (size_t from = 0; !comment.empty() && from <= comment.size();) {
+    const size_t to = std::min(comment.find('\n', from), comment.size());
+    out += "# " + std::string(comment.substr(from, to - from)) + "\n";
+    from = to + 1;
+  }
+  return out;
 }
 
 }  // namespace vocalip

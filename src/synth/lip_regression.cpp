@@ -1,7 +1,6 @@
 #include "synth/lip_regression.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -60,14 +59,8 @@ void features_at(const TapSums& sums, const LipRegression& layout, long frame, d
 
 std::vector<double> numbers(const TsvRow& row, std::string_view source) {
   std::vector<double> out;
-  for (size_t i = 1; i < row.fields.size(); ++i) {
-    const std::string& field = row.fields[i];
-    double value = 0;
-    auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
-    if (error != std::errc() || end != field.data() + field.size() || !std::isfinite(value))
-      throw Error(std::string(source) + " line " + std::to_string(row.line) + ": '" + field + "' is not a number");
-    out.push_back(value);
-  }
+  const std::string where = std::string(source) + " line " + std::to_string(row.line);
+  for (size_t i = 1; i < row.fields.size(); ++i) out.push_back(tsv_number(row.fields[i], where));
   return out;
 }
 
@@ -190,13 +183,7 @@ LipRegression parse_lip_regression(std::string_view tsv, std::string_view source
 }
 
 std::string lip_regression_tsv(const LipRegression& r, std::string_view comment) {
-  std::string out;
-  size_t from = 0;
-  while (from <= comment.size() && !comment.empty()) {
-    const size_t to = std::min(comment.find('\n', from), comment.size());
-    out += "# " + std::string(comment.substr(from, to - from)) + "\n";
-    from = to + 1;
-  }
+  std::string out = tsv_comment(comment);
   out += "classes";
   for (const std::string& c : r.classes) out += "\t" + c;
   out += "\ntaps";
@@ -204,11 +191,7 @@ std::string lip_regression_tsv(const LipRegression& r, std::string_view comment)
   out += "\ntap_frames\t" + std::to_string(r.tap_frames) + "\n";
   for (int k = 0; k < 3; ++k) {
     out += k == 0 ? "width" : k == 1 ? "height" : "closed";
-    for (double v : r.coefficients[size_t(k)]) {
-      char number[32];
-      std::snprintf(number, sizeof number, "%.6g", v);
-      out += std::string("\t") + number;
-    }
+    for (double v : r.coefficients[size_t(k)]) out += "\t" + tsv_number_text(v);
     out += "\n";
   }
   return out;
