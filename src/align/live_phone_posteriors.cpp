@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "align/acoustic_model.h"
 #include "align/phone_classes.h"
@@ -76,9 +77,10 @@ FramePosteriors LivePhonePosteriors::since(size_t first) const {
 }
 
 FramePosteriors LivePhonePosteriors::score(const Audio& input) {
-  const Audio audio = input.sample_rate == kAlignSampleRate || input.samples.empty()
-                          ? input
-                          : to_mono_resampled(input.samples, 1, input.sample_rate);
+  std::optional<Audio> resampled;  // the input itself at 16 kHz: no copy
+  if (input.sample_rate != kAlignSampleRate && !input.samples.empty())
+    resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
+  const Audio& audio = resampled ? *resampled : input;
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });

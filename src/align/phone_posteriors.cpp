@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "align/acoustic_model.h"
 #include "align/phone_classes.h"
@@ -44,9 +45,10 @@ PhonePosteriorScorer::PhonePosteriorScorer(const AlignerOptions& options) : impl
 PhonePosteriorScorer::~PhonePosteriorScorer() = default;
 
 FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale) {
-  const Audio audio = input.sample_rate == kAlignSampleRate || input.samples.empty()
-                          ? input
-                          : to_mono_resampled(input.samples, 1, input.sample_rate);
+  std::optional<Audio> resampled;  // the input itself at 16 kHz: no copy
+  if (input.sample_rate != kAlignSampleRate && !input.samples.empty())
+    resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
+  const Audio& audio = resampled ? *resampled : input;
   FramePosteriors out;
   out.classes = impl_->classes.phones;
   out.first_frame_time = impl_->model.window_centre_offset();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "align/streaming_recogniser.h"
@@ -43,7 +44,9 @@ double share_above(const std::vector<float>& samples, double hz) {
 
 Timeline recognise_phones(const Audio& input, const AlignerOptions& options, const Progress& progress, Language language) {
   if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
-  const Audio audio = input.sample_rate == kAlignSampleRate ? input : to_mono_resampled(input.samples, 1, input.sample_rate);
+  std::optional<Audio> resampled;  // the input itself at 16 kHz: no copy
+  if (input.sample_rate != kAlignSampleRate) resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
+  const Audio& audio = resampled ? *resampled : input;
   StreamingRecogniser recogniser(options, language);
   // One second at a time, committing as it goes, as a live stream would: long recognition utterances restart at
   // pauses, which keeps the hypothesis's traceback (and so the time per second of audio) bounded. Phones are fixed
