@@ -30,11 +30,7 @@ struct LivePhoneLoop::Impl {
   std::deque<std::vector<unsigned char>> from_state;
   std::deque<size_t> entered_from;
   size_t oldest = 0;
-  struct Entry {
-    std::string phone;
-    double start;
-  };
-  std::vector<Entry> committed;  // in order, neighbours different; each runs to the next one's start
+  std::vector<StartedPhone> committed;  // in order, neighbours different; each runs to the next one's start
   size_t committed_frames = 0;
   bool finished = false;
 
@@ -124,7 +120,7 @@ struct LivePhoneLoop::Impl {
   }
 
   // Appends the phones of frames [committed_frames, frames) on the path (states from committed_frames on) to `entries`.
-  void append(std::vector<Entry>& entries, const std::vector<size_t>& path, size_t frames) const {
+  void append(std::vector<StartedPhone>& entries, const std::vector<size_t>& path, size_t frames) const {
     for (size_t f = committed_frames; f < frames; ++f) {
       const std::string& phone = phone_of_class[path[f - committed_frames] / kStates];
       if (entries.empty() || entries.back().phone != phone) entries.push_back({phone, frame_time(f)});
@@ -183,19 +179,9 @@ void LivePhoneLoop::commit(double t) {
 
 StreamPhones LivePhoneLoop::phones(double since) const {
   const Impl& s = *impl_;
-  StreamPhones out;
-  out.committed_until = s.frame_time(s.committed_frames);
-  out.scored_until = scored_until();
-  auto first =
-      std::upper_bound(s.committed.begin(), s.committed.end(), since, [](double t, const Impl::Entry& e) { return t < e.start; });
-  if (first != s.committed.begin()) --first;
-  std::vector<Impl::Entry> entries(first, s.committed.end());
-  if (!s.finished) s.append(entries, s.best_path(s.committed_frames), s.stepped);
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const double end = i + 1 < entries.size() ? entries[i + 1].start : out.scored_until;
-    if (end > entries[i].start) out.segments.push_back({entries[i].start, end, entries[i].phone, ""});
-  }
-  return out;
+  std::vector<StartedPhone> phones = started_since(s.committed, since);
+  if (!s.finished) s.append(phones, s.best_path(s.committed_frames), s.stepped);
+  return stream_phones(phones, s.frame_time(s.committed_frames), scored_until());
 }
 
 const LivePhonePosteriors& LivePhoneLoop::posteriors() const { return impl_->posteriors; }

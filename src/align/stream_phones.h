@@ -4,6 +4,7 @@
 // after it, and the interface both share, so that stream/ synthesises from either.
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/timeline.h"
@@ -21,6 +22,18 @@ struct StreamPhones {
   // is still to be said. Empty without one.
   std::vector<PhoneSegment> upcoming;
 };
+
+// How a phone source keeps its phones: each from its start to the next one's.
+struct StartedPhone {
+  std::string phone;
+  double start = 0;
+};
+
+// The committed phones (in order) from the one containing `since` on.
+std::vector<StartedPhone> started_since(const std::vector<StartedPhone>& committed, double since);
+// StreamPhones of phones in order (the committed ones, then the provisional ones): each ends where the next one starts,
+// the last at scored_until; phones of no length are left out.
+StreamPhones stream_phones(const std::vector<StartedPhone>& phones, double committed_until, double scored_until);
 
 class StreamPhoneSource {
  public:

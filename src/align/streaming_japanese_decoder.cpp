@@ -16,7 +16,7 @@ struct StreamingJapaneseDecoder::Impl {
   size_t reach;  // frames either side that a frame's features read
   size_t committed_frame = 0;
   double committed_until = 0;
-  std::vector<PhoneSegment> committed;  // ends set as the next one starts
+  std::vector<StartedPhone> committed;
   bool finished = false;
 
   Impl(const AlignerOptions& options, const JapanesePhoneClasses& c, const JapaneseDecoderOptions& decoder)
@@ -96,7 +96,7 @@ void StreamingJapaneseDecoder::commit(double t) {
   for (const PhoneSegment& p : s.provisional()) {
     if (p.start >= s.boundary(until)) break;
     if (!s.committed.empty() && s.committed.back().phone == p.phone) continue;
-    s.committed.push_back({std::max(p.start, s.committed_until), 0, p.phone, ""});
+    s.committed.push_back({p.phone, std::max(p.start, s.committed_until)});
   }
   s.committed_frame = until;
   s.committed_until = s.boundary(until);
@@ -105,22 +105,12 @@ void StreamingJapaneseDecoder::commit(double t) {
 
 StreamPhones StreamingJapaneseDecoder::phones(double since) const {
   const Impl& s = *impl_;
-  StreamPhones out;
-  out.committed_until = s.committed_until;
-  out.scored_until = std::max(scored_until(), s.committed_until);
-  auto first = std::upper_bound(s.committed.begin(), s.committed.end(), since,
-                                [](double t, const PhoneSegment& e) { return t < e.start; });
-  if (first != s.committed.begin()) --first;
-  std::vector<PhoneSegment> entries(first, s.committed.end());
+  std::vector<StartedPhone> phones = started_since(s.committed, since);
   for (const PhoneSegment& p : s.provisional()) {
-    if (!entries.empty() && entries.back().phone == p.phone) continue;
-    entries.push_back({std::max(p.start, s.committed_until), 0, p.phone, ""});
+    if (!phones.empty() && phones.back().phone == p.phone) continue;
+    phones.push_back({p.phone, std::max(p.start, s.committed_until)});
   }
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const double end = i + 1 < entries.size() ? entries[i + 1].start : out.scored_until;
-    if (end > entries[i].start) out.segments.push_back({entries[i].start, end, entries[i].phone, ""});
-  }
-  return out;
+  return stream_phones(phones, s.committed_until, std::max(scored_until(), s.committed_until));
 }
 
 }  // namespace vocalip

@@ -37,11 +37,7 @@ struct StreamingRecogniser::Impl {
   double window_centre_offset = 0;
   int utterance_first_frame = 0;  // stream frame of the current recognition utterance's frame 0
   size_t fed_samples = 0;
-  struct Entry {
-    std::string phone;
-    double start;
-  };
-  std::vector<Entry> committed;
+  std::vector<StartedPhone> committed;
   double committed_until = 0;
   bool finished = false;
 
@@ -135,7 +131,8 @@ struct StreamingRecogniser::Impl {
     ps_end_utt(decoder);
     const double end = frame_time(utterance_first_frame + ps_get_n_frames(decoder));
     commit_from(hypothesis(), end);
-    utterance_first_frame = restart ? int(fed_samples / (kAlignSampleRate / 100)) : utterance_first_frame + ps_get_n_frames(decoder);
+    utterance_first_frame =
+        restart ? int(fed_samples / (kAlignSampleRate / 100)) : utterance_first_frame + ps_get_n_frames(decoder);
   }
 };
 
@@ -180,24 +177,14 @@ void StreamingRecogniser::commit(double t) {
 
 StreamPhones StreamingRecogniser::phones(double since) const {
   const Impl& s = *impl_;
-  StreamPhones out;
-  out.committed_until = s.committed_until;
-  out.scored_until = std::max(scored_until(), s.committed_until);
-  auto first = std::upper_bound(s.committed.begin(), s.committed.end(), since,
-                                [](double t, const Impl::Entry& e) { return t < e.start; });
-  if (first != s.committed.begin()) --first;
-  std::vector<Impl::Entry> entries(first, s.committed.end());
+  std::vector<StartedPhone> phones = started_since(s.committed, since);
   if (!s.finished)
     for (const PhoneSegment& p : s.hypothesis()) {
       if (p.end <= s.committed_until) continue;
-      if (!entries.empty() && entries.back().phone == p.phone) continue;
-      entries.push_back({p.phone, std::max(p.start, s.committed_until)});
+      if (!phones.empty() && phones.back().phone == p.phone) continue;
+      phones.push_back({p.phone, std::max(p.start, s.committed_until)});
     }
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const double end = i + 1 < entries.size() ? entries[i + 1].start : out.scored_until;
-    if (end > entries[i].start) out.segments.push_back({entries[i].start, end, entries[i].phone, ""});
-  }
-  return out;
+  return stream_phones(phones, s.committed_until, std::max(scored_until(), s.committed_until));
 }
 
 }  // namespace vocalip
