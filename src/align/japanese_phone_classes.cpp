@@ -20,35 +20,16 @@ int japanese_class_reach(const JapanesePhoneClasses& model) {
 
 std::vector<double> japanese_class_features(const FramePosteriors& posteriors, const JapanesePhoneClasses& model, size_t from,
                                             size_t to) {
-  std::vector<size_t> column;
-  for (const std::string& name : model.inputs) {
-    auto it = std::find(posteriors.classes.begin(), posteriors.classes.end(), name);
-    if (it == posteriors.classes.end())
-      throw Error("the phone posteriors have no class '" + name + "' that the Japanese phone classes need");
-    column.push_back(size_t(it - posteriors.classes.begin()));
-  }
-  const size_t inputs = model.inputs.size(), width = model.features();
-  const long frames = long(posteriors.frames());
-  to = std::min(to, size_t(frames));
+  const TapMeans means(posteriors, model.inputs, model.taps, model.tap_frames, "the Japanese phone classes need");
+  const size_t width = model.features();
+  to = std::min(to, posteriors.frames());
   from = std::min(from, to);
-  // Prefix sums over the frames padded at both ends by repeating the first and last: a tap's mean is one difference.
-  const long pad = japanese_class_reach(model), padded = frames + 2 * pad;
-  std::vector<double> prefix(size_t(padded + 1) * inputs, 0.0);
-  for (long q = 0; frames > 0 && q < padded; ++q) {
-    const float* row = posteriors.frame(size_t(std::clamp(q - pad, 0L, frames - 1)));
-    for (size_t c = 0; c < inputs; ++c) prefix[size_t(q + 1) * inputs + c] = prefix[size_t(q) * inputs + c] + row[column[c]];
-  }
   std::vector<double> out((to - from) * width);
-  const long half = model.tap_frames / 2;
-  for (long f = long(from); f < long(to); ++f) {
-    double* x = &out[size_t(f - long(from)) * width];
+  for (size_t f = from; f < to; ++f) {
+    double* x = &out[(f - from) * width];
     *x++ = 1;
-    for (int tap : model.taps) {
-      const long begin = f + tap - half + pad, end = begin + model.tap_frames;
-      const double* low = &prefix[size_t(begin) * inputs];
-      const double* high = &prefix[size_t(end) * inputs];
-      for (size_t c = 0; c < inputs; ++c) *x++ = std::log(std::max(model.floor, (high[c] - low[c]) / model.tap_frames));
-    }
+    means.at(long(f), x);
+    for (size_t j = 1; j < width; ++j, ++x) *x = std::log(std::max(model.floor, *x));
   }
   return out;
 }

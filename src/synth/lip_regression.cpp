@@ -15,46 +15,14 @@
 namespace vocalip {
 namespace {
 
-// Prefix sums of each of the layout's classes over the frames, the frames padded at both ends by repeating the
-// first and last, far enough for every tap: a tap's mean is then one difference of two rows.
-struct TapSums {
-  long pad = 0;
-  size_t classes = 0;
-  std::vector<double> prefix;  // (padded frames + 1) x classes
-};
-
-TapSums tap_sums(const FramePosteriors& posteriors, const LipRegression& layout) {
-  std::vector<size_t> column;
-  for (const std::string& name : layout.classes) {
-    auto it = std::find(posteriors.classes.begin(), posteriors.classes.end(), name);
-    if (it == posteriors.classes.end())
-      throw Error("the phone posteriors have no class '" + name + "' that the lip regression needs");
-    column.push_back(size_t(it - posteriors.classes.begin()));
-  }
-  TapSums sums;
-  sums.classes = layout.classes.size();
-  int reach = 0;
-  for (int tap : layout.taps) reach = std::max(reach, std::abs(tap));
-  sums.pad = reach + layout.tap_frames;
-  const long frames = long(posteriors.frames()), padded = frames + 2 * sums.pad;
-  sums.prefix.assign(size_t(padded + 1) * sums.classes, 0.0);
-  for (long q = 0; q < padded; ++q) {
-    const float* row = posteriors.frame(size_t(std::clamp(q - sums.pad, 0L, frames - 1)));
-    for (size_t c = 0; c < sums.classes; ++c)
-      sums.prefix[size_t(q + 1) * sums.classes + c] = sums.prefix[size_t(q) * sums.classes + c] + row[column[c]];
-  }
-  return sums;
+// The features of one frame: the bias, then the tap means.
+void features_at(const TapMeans& means, long frame, double* out) {
+  *out++ = 1;
+  means.at(frame, out);
 }
 
-void features_at(const TapSums& sums, const LipRegression& layout, long frame, double* out) {
-  *out++ = 1;
-  const long half = layout.tap_frames / 2;
-  for (int tap : layout.taps) {
-    const long begin = frame + tap - half + sums.pad, end = begin + layout.tap_frames;
-    const double* low = &sums.prefix[size_t(begin) * sums.classes];
-    const double* high = &sums.prefix[size_t(end) * sums.classes];
-    for (size_t c = 0; c < sums.classes; ++c) *out++ = (high[c] - low[c]) / layout.tap_frames;
-  }
+TapMeans tap_means(const FramePosteriors& posteriors, const LipRegression& layout) {
+  return TapMeans(posteriors, layout.classes, layout.taps, layout.tap_frames, "the lip regression needs");
 }
 
 std::vector<double> numbers(const TsvRow& row, std::string_view source) {
@@ -67,10 +35,10 @@ std::vector<double> numbers(const TsvRow& row, std::string_view source) {
 }  // namespace
 
 std::vector<double> regression_features(const FramePosteriors& posteriors, const LipRegression& layout) {
-  const TapSums sums = tap_sums(posteriors, layout);
+  const TapMeans means = tap_means(posteriors, layout);
   const size_t width = layout.features();
   std::vector<double> out(posteriors.frames() * width);
-  for (size_t f = 0; f < posteriors.frames(); ++f) features_at(sums, layout, long(f), &out[f * width]);
+  for (size_t f = 0; f < posteriors.frames(); ++f) features_at(means, long(f), &out[f * width]);
   return out;
 }
 
@@ -79,13 +47,13 @@ RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegressio
   out.lips = {0, kLipMotionRate, std::vector<LipSample>(static_cast<size_t>(duration * kLipMotionRate) + 1)};
   out.closed.assign(out.lips.samples.size(), 0.0);
   if (posteriors.frames() == 0) return out;
-  const TapSums sums = tap_sums(posteriors, regression);
+  const TapMeans means = tap_means(posteriors, regression);
   std::vector<double> x(regression.features());
   const long last = long(posteriors.frames()) - 1;
   for (size_t i = 0; i < out.lips.samples.size(); ++i) {
     const long frame =
         std::clamp(std::lround((out.lips.time(i) - posteriors.first_frame_time) / posteriors.frame_seconds), 0L, last);
-    features_at(sums, regression, frame, x.data());
+    features_at(means, frame, x.data());
     double value[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k)
       for (size_t j = 0; j < x.size(); ++j) value[k] += regression.coefficients[size_t(k)][j] * x[j];
