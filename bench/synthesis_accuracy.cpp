@@ -176,6 +176,16 @@ FramePosteriors aligned_one_hot(const Timeline& timeline, const FramePosteriors&
   return out;
 }
 
+// The transcript of a forced-aligned GRID timeline: its words in order.
+Transcript transcript_of(const Timeline& timeline) {
+  std::string words, last;
+  for (const PhoneSegment& s : timeline.segments) {
+    if (!s.word.empty() && s.word != last) words += (words.empty() ? "" : " ") + s.word;
+    last = s.word;
+  }
+  return grid_transcript(words);
+}
+
 FramePosteriors transcript_features(const Timeline& timeline, const FramePosteriors& posteriors, int kind) {
   if (kind == 0) return posteriors;
   const FramePosteriors one_hot = aligned_one_hot(timeline, posteriors);
@@ -608,7 +618,21 @@ int main(int argc, char** argv) {
           return from_live_stream(audio_of.at(&t), m, ours, 0.15, stream);
         };
       };
+      // `vocalip stream` with the transcript: the units and the live regression's share (weight 0: the units alone).
+      auto live_with_transcript = [&](double weight) {
+        return [&, weight](const Timeline& t, const UnitModel& m) {
+          StreamOptions stream;
+          stream.live_regression = &live_regression_of.at(&m);
+          SynthesisOptions options = ours;
+          options.transcript_regression_weight = weight;
+          const Transcript transcript = transcript_of(t);
+          return from_live_stream(audio_of.at(&t), m, options, 0.15, stream, &transcript);
+        };
+      };
       if (live) {
+        voice.push_back(Method{"with the transcript, live (150 ms look-ahead; units and live regression: stream)",
+                               live_with_transcript(regression_choice.transcript_weight)});
+        voice.push_back(Method{"with the transcript, live (150 ms look-ahead; units alone: stream before)", live_with_transcript(0)});
         voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, phone loop: stream)",
                                live_stream(StreamOptions::LivePhones::Loop)});
         if (regression_choice.live_recogniser_row)
@@ -618,7 +642,7 @@ int main(int argc, char** argv) {
       methods.insert(methods.begin() + 1, voice.begin(), voice.end());
       if (only_live)
         std::erase_if(methods,
-                      [](const Method& m) { return m.name != "this method" && m.name.rfind("voice only, live", 0) != 0; });
+                      [](const Method& m) { return m.name != "this method" && m.name.find(", live (") == std::string::npos; });
     }
     if (compared)
       methods.insert(methods.begin() + 2,
@@ -656,7 +680,7 @@ int main(int argc, char** argv) {
         // Adapted models are this method's alone; the other methods' rows are those of the unadapted sets.
         const bool adapted = set.pool.find("adapt") != std::string::npos;
         if (adapted && method.name != "this method") continue;
-        if (method.name.rfind("voice only", 0) == 0 &&
+        if ((method.name.rfind("voice only", 0) == 0 || method.name.find(", live (") != std::string::npos) &&
             (set.utterances.empty() || !recognised.count(&set.utterances.front().data.timeline)))
           continue;
         auto s = std::make_unique<Scores>();

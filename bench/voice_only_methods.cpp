@@ -62,14 +62,15 @@ LipRegression lip_regression_without(const std::map<std::string, LipRegressionSu
 }
 
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,
-                          double lookahead, StreamOptions stream_options) {
+                          double lookahead, StreamOptions stream_options, const Transcript* transcript) {
   const Audio audio = load_audio(audio_file);
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
   stream_options.lookahead = lookahead;
   stream_options.synthesis = options;
-  StreamingLipSync sync(model, stream_options);
+  StreamingLipSync sync =
+      transcript ? StreamingLipSync(model, *transcript, stream_options) : StreamingLipSync(model, stream_options);
   std::vector<StreamFrame> frames;
   constexpr size_t kPiece = kAlignSampleRate / 10;  // 100 ms, as a live source delivers
   for (size_t i = 0; i < pcm.size(); i += kPiece) {

@@ -43,9 +43,9 @@ std::map<std::string, LipRegressionSums> lip_regression_sums(
 LipRegression lip_regression_without(const std::map<std::string, LipRegressionSums>& sums, const std::string& left_out,
                                      double ridge);
 
-// The live stream's frames without text: trajectory = the frames' lip estimate, shown = sum K_n w_n of their weights.
-// stream: its options but the synthesis ones (options) and the look-ahead.
+// The live stream's frames (without text, or with transcript): trajectory = the frames' lip estimate, shown = sum K_n
+// w_n of their weights. stream: its options but the synthesis ones (options) and the look-ahead.
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,
-                          double lookahead, StreamOptions stream = {});
+                          double lookahead, StreamOptions stream = {}, const Transcript* transcript = nullptr);
 
 }  // namespace vocalip::bench

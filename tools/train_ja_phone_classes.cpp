@@ -6,12 +6,12 @@
 // The speech is made in a temporary folder and deleted. Every tenth spoken sentence is held out of training.
 // Deterministic: the same sentences give the same bytes.
 //
-//   train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N --step N --floor X]
+//   train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N --step N --floor X --ridge X]
 //
 // --every N: speak every Nth sentence only. --cache DIR: keep each sentence's posteriors and labels there and read
 // them back next time (for trying parameters). --evaluate: decode the held-out sentences with a grid of decoder
-// parameters and print how often the class and the vowel agree with the labels. --reach, --step, --floor: another
-// window or floor (training/japanese_class_training.h), to try.
+// parameters and print how often the class and the vowel agree with the labels. --reach, --step, --floor, --ridge: another
+// window, floor or covariance ridge (training/japanese_class_training.h), to try.
 #include <unistd.h>
 
 #include <cctype>
@@ -152,7 +152,7 @@ void evaluate(const std::vector<Spoken>& held_out, const JapanesePhoneClasses& m
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::cerr << "usage: train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N] [--step "
-                 "N] [--floor X]\n";
+                 "N] [--floor X] [--ridge X]\n";
     return 2;
   }
   try {
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
     std::filesystem::path cache;
     bool evaluating = false;
     int reach = kJapaneseClassReachFrames, step = kJapaneseClassStepFrames;
-    double floor = kJapaneseClassFloor;
+    double floor = kJapaneseClassFloor, ridge = kJapaneseClassRidge;
     for (int i = 3; i < argc; ++i) {
       if (std::strcmp(argv[i], "--every") == 0 && i + 1 < argc)
         every = size_t(std::max(1, std::atoi(argv[++i])));
@@ -174,6 +174,8 @@ int main(int argc, char** argv) {
         step = std::max(1, std::atoi(argv[++i]));
       else if (std::strcmp(argv[i], "--floor") == 0 && i + 1 < argc)
         floor = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--ridge") == 0 && i + 1 < argc)
+        ridge = std::atof(argv[++i]);
       else
         throw Error(std::string("unknown option ") + argv[i]);
     }
@@ -205,7 +207,7 @@ int main(int argc, char** argv) {
     }
     std::filesystem::remove_all(folder);
     if (!sums) throw Error("no sentence to learn from in " + std::string(argv[1]));
-    const JapanesePhoneClasses model = sums->solve();
+    const JapanesePhoneClasses model = sums->solve(ridge);
     if (evaluating) evaluate(held_out, model);
     const std::string comment =
         "Japanese phone classes through the English phone posteriors (align/japanese_phone_classes.h): made by\n"

@@ -87,6 +87,13 @@ struct StreamingLipSync::Impl {
     recognised = !transcript;
     if (transcript) {
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
+      // English: the live regression's lips mixed into the units' as `animate` mixes the offline one's (synthesize.h).
+      if (language == Language::English && options.synthesis.transcript_regression_weight > 0 &&
+          !default_live_lip_regression().classes.empty()) {
+        regression = options.live_regression ? options.live_regression : &default_live_lip_regression();
+        own_posteriors = std::make_unique<LivePhonePosteriors>(options.aligner);
+        posteriors = own_posteriors.get();
+      }
     } else if (language == Language::Japanese) {
       phone_source = std::make_unique<StreamingJapaneseDecoder>(options.aligner);  // as `animate --lang ja`
     } else {
@@ -144,7 +151,7 @@ struct StreamingLipSync::Impl {
       }
     }
     // Regressed lips need no phones before the window's history: a long pause before it is cut there.
-    if (posteriors) {
+    if (recognised && posteriors) {
       while (segments.size() > 1 && segments.front().end <= since + 1e-6) segments.erase(segments.begin());
       segments.front().start = std::max(segments.front().start, std::min(since, segments.front().end - 1e-3));
     }
@@ -178,7 +185,7 @@ struct StreamingLipSync::Impl {
       window_posteriors.first_frame_time -= shift;
       synthesis.posteriors = &window_posteriors;
       synthesis.regression = regression;
-      synthesis.regressed_closure_threshold = options.live_closure_threshold;
+      if (recognised) synthesis.regressed_closure_threshold = options.live_closure_threshold;
     }
     std::vector<std::vector<double>> weights(targets.size());
     std::vector<LipSample> lip;
@@ -196,7 +203,7 @@ struct StreamingLipSync::Impl {
       const size_t i = k - first_frame;
       return k >= first_frame && i < lip.size() ? lip[i] : LipSample{};
     };
-    const double decay = std::exp(-1 / (fps * (posteriors ? options.live_seam_seconds : options.seam_seconds)));
+    const double decay = std::exp(-1 / (fps * (recognised && posteriors ? options.live_seam_seconds : options.seam_seconds)));
     std::vector<double> weight_offset(targets.size(), 0.0);
     LipSample lip_offset;
     if (from > 0) {
@@ -237,9 +244,11 @@ struct StreamingLipSync::Impl {
         while (decision_sample(to) <= available && decision_sample(to) < block_end) ++to;
         if (to > next_frame) {
           phone_source->commit(frame_time(to - 1));
-          if (own_posteriors)
-            own_posteriors->forget_before(size_t(std::max(
-                0.0, (frame_time(to - 1) - options.live_recognition_history - 1 - own_posteriors->first_frame_time()) / 0.01)));
+          if (own_posteriors) {
+            const double kept = (recognised ? options.live_recognition_history : options.history) + 1;
+            own_posteriors->forget_before(
+                size_t(std::max(0.0, (frame_time(to - 1) - kept - own_posteriors->first_frame_time()) / 0.01)));
+          }
           emit(next_frame, to, 0, out);
         }
       }

@@ -12,6 +12,9 @@
 //    of the last `history` seconds before t, the provisional ones after it. Its frames at t are handed out,
 //    blended into what was handed out before (the difference to the last frame out decays with time constant
 //    seam_seconds), so the output has no jump where one window's result meets the next.
+//  - English: the live phone posteriors (align/live_phone_posteriors.h) are scored as the audio arrives, and the lips
+//    regressed from them by the live lip regression (default_live_lip_regression()) make
+//    SynthesisOptions::transcript_regression_weight of the window's lips, as `animate` mixes the offline regression's.
 // Cost per frame out is bounded whatever the stream's length: one synthesis of about history + 0.5 s of
 // timeline (at 30 fps one a frame; frames decided at one moment share one), plus the acoustic scoring and
 // search of the audio (as the offline aligner's, per 10 ms frame). Memory is bounded too (the committed
@@ -22,8 +25,8 @@
 // default_live_lip_regression()), whose taps reach ahead only to the newest posterior scored when the frame is
 // decided; the blend weights are fitted on the phones of a fixed-lag phone loop over the same posteriors
 // (align/live_phone_loop.h, committed as the aligner's), with a bilabial at each clear peak of the regression's
-// "closed". Each window holds live_recognition_history seconds before the frame. Japanese: PocketSphinx's phone
-// recognition (align/streaming_recogniser.h) with Japanese phones, synthesised as they are recognised.
+// "closed". Each window holds live_recognition_history seconds before the frame. Japanese: the Japanese phone
+// classes decoded from the same live posteriors (align/streaming_japanese_decoder.h), synthesised as they are found.
 //
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
 #include <cstdint>
@@ -48,7 +51,8 @@ struct StreamOptions {
   SynthesisOptions synthesis;  // fps, rig targets and the synthesis stage's own options
   AlignerOptions aligner;
   Language recognised_language = Language::English;  // without a transcript: the phones recognised
-  // Without a transcript, English: the live lip regression (null: default_live_lip_regression()).
+  // English: the live lip regression (null: default_live_lip_regression()), for the lips from the voice alone and
+  // for the share of them mixed in with a transcript.
   const LipRegression* live_regression = nullptr;
   // Without a transcript, English: the phones the blend weights are fitted on. The phone loop over the live
   // posteriors, or PocketSphinx's phone recognition (measured against each other in the README's "Streaming").
