@@ -44,7 +44,7 @@ set(VOCALIP_ESPEAK_DATA_DIR "" CACHE PATH "espeak-ng data (empty: library defaul
 
 # Phone tables and other data files are embedded into the library, so the installed tool needs no data dir.
 include(cmake/embed.cmake)
-file(GLOB VOCALIP_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/*/*.tsv ${CMAKE_SOURCE_DIR}/data/*/*.arpa
+file(GLOB VOCALIP_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/*/*.tsv
      ${CMAKE_SOURCE_DIR}/data/model/*.vocalip)
 vocalip_embed(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp ${VOCALIP_DATA_FILES})
 

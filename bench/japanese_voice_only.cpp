@@ -8,17 +8,18 @@
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
 // transcript, then synthesis with the built-in model at 30 fps); it is compared with `vocalip animate AUDIO`
 // without the text, recognising English phones with the en-us phone model (what it did before --lang ja took
-// effect without text), Japanese ones with PocketSphinx's phone search over English phones (`--lang ja` before issue
-// 12's classes), Japanese phone classes decoded from the phone posteriors (align/japanese_phone_decoder.h, what
-// `animate --lang ja` does now), and with `vocalip stream --lang ja` without the text (100 ms pieces, the default
-// look-ahead of 150 ms; the same classes, live: align/streaming_japanese_decoder.h). Per utterance and pooled over all:
+// effect without text), Japanese phone classes decoded from the phone posteriors (align/japanese_phone_decoder.h, what
+// `animate --lang ja` does; PocketSphinx's phone search with a Japanese phone model, which it replaced, measured
+// 45.0 % vowel, r 0.393, 52.2 % closed, and was deleted), and with `vocalip stream --lang ja` without the text (100 ms pieces,
+// the default look-ahead of 150 ms; the same classes, live: align/streaming_japanese_decoder.h). Per utterance and pooled over
+// all:
 // - vowel: on speech frames (where the reference's weights are not at rest: some weight above kRest), the share
 //   where the frame's dominant vowel (the largest weight, or rest if none is above kRest) is the reference's;
 // - r: Pearson r of the weights, all five vowels' pooled, over the speech frames;
 // - closed: the share of the transcript's m/b/p (and my/by/py) where the voice-only mouth is shut on a rig
 //   (the height its weights show, sum K_n w_n, at most kRigClosedHeight: every vowel weight near 0, as
 //   bench/synthesis_accuracy.cpp's "closure on a rig") within kClosureToleranceSeconds of the phone.
-// And each Japanese recognition's real-time factor (its CPU time: one core, whatever else runs), and the live
+// And the Japanese recognition's real-time factor (its CPU time: one core, whatever else runs), and the live
 // stream's CPU per second of audio and its slowest 100 ms piece.
 // ../shared/data/ja-eval is never read.
 #include <algorithm>
@@ -165,13 +166,13 @@ std::string fixed(double v) {
   return buffer;
 }
 
-constexpr int kMethods = 4;  // English phones, ja PocketSphinx, ja classes, ja live
+constexpr int kMethods = 3;  // English phones, ja classes, ja live
 
 void print_row(const std::string& name, double seconds, const Scores (&s)[kMethods]) {
-  std::printf("| %s | %.1f | %zu |", name.c_str(), seconds, s[2].speech_frames);
+  std::printf("| %s | %.1f | %zu |", name.c_str(), seconds, s[1].speech_frames);
   for (const Scores& x : s) std::printf(" %s |", percent(x.vowel_agrees, x.speech_frames).c_str());
   for (const Scores& x : s) std::printf(" %s |", fixed(x.weights.r()).c_str());
-  std::printf(" %zu |", s[2].bilabials);
+  std::printf(" %zu |", s[1].bilabials);
   for (const Scores& x : s) std::printf(" %s |", percent(x.closed, x.bilabials).c_str());
   std::printf("\n");
 }
@@ -203,12 +204,12 @@ int run(const Settings& settings) {
   const UnitModel& model = default_model();
   PhonePosteriorScorer scorer;
   Scores all[kMethods];
-  double audio_seconds = 0, recognition_seconds = 0, classes_seconds = 0;
+  double audio_seconds = 0, classes_seconds = 0;
   LiveCost live_cost;
   std::printf(
-      "| utterance | s | speech frames | vowel: en-us LM | ja PocketSphinx | ja classes | ja classes live | r: en-us LM | "
-      "ja PS | ja classes | ja classes live | m/b/p | closed: en-us LM | ja PS | ja classes | ja classes live |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| utterance | s | speech frames | vowel: en-us LM | ja classes | ja classes live | r: en-us LM | ja classes | ja classes "
+      "live | m/b/p | closed: en-us LM | ja classes | ja classes live |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::filesystem::path& file : files) {
     const Audio audio = load_audio(file);
     const std::string text =
@@ -218,25 +219,19 @@ int run(const Settings& settings) {
     Scores scores[kMethods];
     if (!settings.classes_only) {
       scores[0] = score(aligned, reference, offline(recognise_phones(audio), model));
-      const std::clock_t start = std::clock();
-      const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
-      recognition_seconds += double(std::clock() - start) / CLOCKS_PER_SEC;
-      scores[1] = score(aligned, reference, offline(recognised, model));
-      scores[3] = score(aligned, reference, live(audio, model, live_cost));
+      scores[2] = score(aligned, reference, live(audio, model, live_cost));
     }
     const std::clock_t classes_start = std::clock();
     const Timeline decoded = decode_japanese_phones(scorer.score(audio), audio.duration(), classes, settings.decoder);
     classes_seconds += double(std::clock() - classes_start) / CLOCKS_PER_SEC;
     audio_seconds += audio.duration();
-    scores[2] = score(aligned, reference, offline(decoded, model));
+    scores[1] = score(aligned, reference, offline(decoded, model));
     print_row(file.stem().string(), audio.duration(), scores);
     for (int m = 0; m < kMethods; ++m) all[m].add(scores[m]);
   }
   print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all);
-  std::printf(
-      "\nreal-time factor, one core (%.1f s of audio): PocketSphinx's Japanese phone search %.4f, posteriors and the class "
-      "decoder %.4f\n",
-      audio_seconds, recognition_seconds / audio_seconds, classes_seconds / audio_seconds);
+  std::printf("\nreal-time factor, one core (%.1f s of audio): posteriors and the class decoder %.4f\n", audio_seconds,
+              classes_seconds / audio_seconds);
   if (!settings.classes_only)
     std::printf("live stream (recognition and synthesis): %.4f s of CPU per second of audio, slowest 100 ms piece %.1f ms\n",
                 live_cost.seconds / audio_seconds, 1000 * live_cost.slowest_piece);

@@ -134,11 +134,11 @@ TEST(JapanesePhoneClasses, OpenJTalkSpeechGivesMostlyTheRightVowels) {
   const Timeline decoded = decode_japanese_phones(PhonePosteriorScorer().score(audio), audio.duration());
   expect_contiguous_japanese(decoded, audio.duration());
   const double classes = vowel_agreement(speech.labels, decoded);
-  const double before = vowel_agreement(speech.labels, recognise_phones(audio, {}, {}, Language::Japanese));
-  std::printf("Open JTalk's vowel frames with that vowel recognised: classes %.3f, PocketSphinx's phone search %.3f\n", classes,
-              before);
+  const double english = vowel_agreement(speech.labels, recognise_phones(audio));
+  std::printf("Open JTalk's vowel frames with that vowel recognised: classes %.3f, English phone recognition %.3f\n", classes,
+              english);
   EXPECT_GE(classes, 0.8);  // measured 0.900
-  EXPECT_LT(before, 0.8);   // measured 0.675
+  EXPECT_GT(classes, english + 0.1);
 }
 
 // Live: the same classes and search, fed in pieces; what it commits does not depend on how the audio is cut.
@@ -192,14 +192,14 @@ TEST(JapanesePhoneClasses, QuietNoiseIsPausesAndTheMouthRests) {
 }
 
 // Real recordings (ja-speech, the development set): the decoded vowels are the forced alignment's of the transcript
-// on more of its vowel frames than PocketSphinx's phone search finds.
+// on more of its vowel frames than English phone recognition (what --lang en finds) has.
 TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
   VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
   const std::filesystem::path dir = shared_data() / "ja-speech/commonvoice-ja-beatrice-trainer";
   Aligner aligner;
   JapaneseFrontEnd front_end;
   PhonePosteriorScorer scorer;
-  double classes = 0, before = 0;
+  double classes = 0, english = 0;
   const char* ids[] = {"common_voice_ja_38833628", "common_voice_ja_38843402", "common_voice_ja_38852485"};
   for (const char* id : ids) {
     const Audio audio = load_audio(dir / (std::string(id) + ".flac"));
@@ -207,12 +207,12 @@ TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
     const Timeline decoded = decode_japanese_phones(scorer.score(audio), audio.duration());
     expect_contiguous_japanese(decoded, audio.duration());
     classes += vowel_agreement(aligned, decoded) / 3;
-    before += vowel_agreement(aligned, recognise_phones(audio, {}, {}, Language::Japanese)) / 3;
+    english += vowel_agreement(aligned, recognise_phones(audio)) / 3;
   }
-  std::printf("the alignment's vowel frames with that vowel recognised: classes %.3f, PocketSphinx's phone search %.3f\n",
-              classes, before);
-  EXPECT_GE(classes, 0.58);  // measured 0.658 (PocketSphinx 0.489)
-  EXPECT_GT(classes, before);
+  std::printf("the alignment's vowel frames with that vowel recognised: classes %.3f, English phone recognition %.3f\n", classes,
+              english);
+  EXPECT_GE(classes, 0.58);  // measured 0.658
+  EXPECT_GT(classes, english);
 }
 
 }  // namespace

@@ -1,29 +1,24 @@
-// Japanese phones from the voice alone (`--lang ja` without a transcript). recognise_phones(..., Japanese): Japanese
-// phonotactics over the English acoustic phones (data/phones/ja_phones.arpa), the phones found mapped back to
-// Japanese ones; the stream, `align` and `batch` without text: the Japanese phone classes (align/japanese_phone_decoder.h,
-// tests/japanese_phone_classes_test.cpp).
+// Japanese phones from the voice alone (`--lang ja` without a transcript) through what every command runs:
+// voice_only_phones (`animate`, `align`, `batch`) and the stream, both the Japanese phone classes
+// (align/japanese_phone_decoder.h; their accuracy: tests/japanese_phone_classes_test.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "align/aligner.h"
 #include "align/phone_recognition.h"
+#include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "model/default_model.h"
 #include "phones/phone_set.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/synthesize.h"
 #include "test_support.h"
-#include "text/japanese.h"
 
 namespace vocalip {
 namespace {
-
-using testing::shared_data;
 
 std::string quoted_path(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
 
@@ -58,44 +53,10 @@ std::pair<size_t, size_t> expect_japanese_phones(const Timeline& timeline) {
   return {vowels, bilabials};
 }
 
-TEST(JapaneseRecognition, DerivedPhoneModelIsByteIdenticalToTheCommittedOne) {
-  VOCALIP_REQUIRE_SHARED_DATA("jsut-label-monophone/jsut_basic5000_monophone_align.tsv");
-  const testing::CommandResult check = testing::run_shell(
-      "VOCALIP_JSUT_ALIGN=" + quoted_path(shared_data() / "jsut-label-monophone/jsut_basic5000_monophone_align.tsv") +
-      " python3 " + quoted_path(std::filesystem::path(VOCALIP_SOURCE_DIR) / "scripts/derive_ja_phone_lm.py") + " --check");
-  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
-}
-
-// Whatever English acoustic phone PocketSphinx finds, it has a Japanese phone (data/phones/ja_recognised.tsv);
-// pauses (SIL, noise) are the pause already.
-TEST(JapaneseRecognition, EveryEnglishPhoneHasAJapaneseOne) {
-  for (const PhoneInfo& english : phone_set(Language::English).phones()) {
-    if (english.name == kPause) continue;
-    const std::string japanese = recognised_phone(Language::Japanese, english.acoustic.front());
-    EXPECT_NE(phone_set(Language::Japanese).find(japanese), nullptr) << english.name << " -> " << japanese;
-    EXPECT_EQ(recognised_phone(Language::English, english.acoustic.front()), english.acoustic.front());
-  }
-  EXPECT_EQ(recognised_phone(Language::Japanese, "AA"), "a");
-  EXPECT_EQ(recognised_phone(Language::Japanese, kPause), kPause);
-}
-
-TEST(JapaneseRecognition, SilenceIsOnePauseAndTheMouthStaysAtRest) {
-  Audio silence;
-  silence.samples.assign(3 * kAlignSampleRate, 0.0f);
-  const Timeline timeline = recognise_phones(silence, {}, {}, Language::Japanese);
-  EXPECT_TRUE(timeline.recognised);
-  EXPECT_EQ(timeline.language, Language::Japanese);
-  ASSERT_FALSE(timeline.segments.empty());
-  for (const PhoneSegment& s : timeline.segments) EXPECT_EQ(s.phone, kPause);
-  const SynthesisResult result = synthesize(timeline, default_model());
-  for (const auto& weights : result.weights.weights)
-    for (double w : weights) EXPECT_EQ(w, 0.0);
-}
-
 TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
   testing::TempDir dir;
   const Audio audio = espeak_japanese(dir);
-  const Timeline timeline = recognise_phones(audio, {}, {}, Language::Japanese);
+  const Timeline timeline = voice_only_phones(audio, Language::Japanese, true).timeline;
   EXPECT_TRUE(timeline.recognised);
   const auto [vowels, bilabials] = expect_japanese_phones(timeline);
   // 24 morae, every one with its vowel; まいにち ぱん たべます: m, p, b, m (recognised: one of them).
@@ -105,43 +66,6 @@ TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
   const Timeline english = recognise_phones(audio);
   EXPECT_TRUE(std::any_of(english.segments.begin(), english.segments.end(),
                           [](const PhoneSegment& s) { return !phone_set(Language::Japanese).find(s.phone); }));
-}
-
-// The share of the aligned timeline's vowel frames (10 ms) where the recognised one has the same vowel.
-std::pair<size_t, size_t> vowel_frames_agreeing(const Timeline& aligned, const Timeline& recognised) {
-  size_t frames = 0, agree = 0, j = 0;
-  for (size_t i = 0; i < aligned.segments.size(); ++i) {
-    if (!is_vowel(aligned, i)) continue;
-    for (double t = aligned.segments[i].start + 0.005; t < aligned.segments[i].end; t += 0.01) {
-      while (j + 1 < recognised.segments.size() && recognised.segments[j].end <= t) ++j;
-      ++frames;
-      agree += lip_group(recognised, j) == lip_group(aligned, i);
-    }
-  }
-  return {agree, frames};
-}
-
-// Real recordings (Common Voice ja): the recognised vowels are the forced alignment's on about half of its vowel
-// frames, more often than English recognition's of the same audio (measured 0.467).
-TEST(JapaneseRecognition, RealSpeechVowelsAgreeWithTheAlignment) {
-  VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
-  const std::filesystem::path dir = shared_data() / "ja-speech/commonvoice-ja-beatrice-trainer";
-  Aligner aligner;
-  JapaneseFrontEnd front_end;
-  size_t frames = 0, japanese = 0, english = 0;
-  for (const char* id : {"common_voice_ja_38833628", "common_voice_ja_38843402", "common_voice_ja_38852485"}) {
-    const Audio audio = load_audio(dir / (std::string(id) + ".flac"));
-    const Timeline aligned = aligner.align(audio, front_end.read(testing::read_file(dir / (std::string(id) + ".txt"))));
-    const Timeline recognised = recognise_phones(audio, {}, {}, Language::Japanese);
-    expect_japanese_phones(recognised);
-    const auto [agree, vowel_frames] = vowel_frames_agreeing(aligned, recognised);
-    japanese += agree, frames += vowel_frames;
-    english += vowel_frames_agreeing(aligned, recognise_phones(audio)).first;
-  }
-  std::printf("the alignment's vowel frames with that vowel recognised: Japanese %.3f, English %.3f (%zu frames)\n",
-              double(japanese) / double(frames), double(english) / double(frames), frames);
-  EXPECT_GE(double(japanese) / double(frames), 0.44);  // measured 0.485
-  EXPECT_GT(japanese, english);
 }
 
 TEST(JapaneseRecognition, TheStreamWithoutTextGivesJapanesePhones) {
@@ -221,9 +145,9 @@ TEST(JapaneseRecognition, BatchLinesWithoutTextRecogniseTheirLanguage) {
   const std::vector<std::string> japanese = phones("ja.json"), english = phones("auto.json");
   EXPECT_TRUE(
       std::all_of(japanese.begin(), japanese.end(), [](const std::string& p) { return phone_set(Language::Japanese).find(p); }));
-  EXPECT_TRUE(
-      std::any_of(english.begin(), english.end(), [](const std::string& p) { return !phone_set(Language::Japanese).find(p); }))
-      << ::testing::PrintToString(english);
+  EXPECT_TRUE(std::any_of(english.begin(), english.end(), [](const std::string& p) {
+    return !phone_set(Language::Japanese).find(p);
+  })) << ::testing::PrintToString(english);
 }
 
 }  // namespace

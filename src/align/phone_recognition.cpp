@@ -42,12 +42,12 @@ double share_above(const std::vector<float>& samples, double hz) {
 
 }  // namespace
 
-Timeline recognise_phones(const Audio& input, const AlignerOptions& options, const Progress& progress, Language language) {
+Timeline recognise_phones(const Audio& input, const AlignerOptions& options, const Progress& progress) {
   if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
   std::optional<Audio> resampled;  // the input itself at 16 kHz: no copy
   if (input.sample_rate != kAlignSampleRate) resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
   const Audio& audio = resampled ? *resampled : input;
-  StreamingRecogniser recogniser(options, language);
+  StreamingRecogniser recogniser(options);
   // One second at a time, committing as it goes, as a live stream would: long recognition utterances restart at
   // pauses, which keeps the hypothesis's traceback (and so the time per second of audio) bounded. Phones are fixed
   // a second behind the audio, with that much right context (on GRID's held-out sentences vowels agree with the
@@ -67,7 +67,7 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
   recogniser.finish();
   Timeline timeline;
   timeline.recognised = true;
-  timeline.language = language;
+  timeline.language = Language::English;
   const double duration = audio.duration();
   // The last frame's analysis window reaches past the end of the audio: the timeline ends where the audio does.
   for (PhoneSegment& s : recogniser.phones(0).segments)

@@ -1,9 +1,8 @@
 #pragma once
-// The phone timeline of a recording without its transcript: the live phone recogniser (streaming_recogniser.h)
-// run over the whole of it, so offline and live recognise the same way. The phones of the language asked for
-// (English: ARPAbet; Japanese: Japanese phones found with Japanese phonotactics through the English acoustic
-// phones that align Japanese): the lips need the vowels and the consonant groups, not the words. Less accurate
-// than forced alignment with the transcript: see README "Without a transcript".
+// The English phone timeline of a recording without its transcript, as `vocalip align AUDIO` gives it: PocketSphinx's
+// phone recogniser (streaming_recogniser.h) run over the whole of it. ARPAbet phones: the lips need the vowels and
+// the consonant groups, not the words. Less accurate than forced alignment with the transcript: see README "Without
+// a transcript". (Lips from the voice alone take the phone posteriors instead: voice_only_phones.h.)
 #include "align/aligner.h"
 #include "audio/audio.h"
 #include "core/timeline.h"
@@ -13,8 +12,7 @@ namespace vocalip {
 // Segments contiguous from 0 to the audio's end (pauses "sil"), words empty, Timeline::recognised and language
 // set. Audio at another rate than 16 kHz is resampled. progress as Aligner::align's. Throws Error if the audio is
 // empty or the recogniser's model files are missing.
-Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}, const Progress& progress = {},
-                          Language language = Language::English);
+Timeline recognise_phones(const Audio& audio, const AlignerOptions& options = {}, const Progress& progress = {});
 
 // Whether the audio is narrow band (telephone: next to nothing above 4 kHz, whatever rate it is stored at), where
 // the acoustic model hears fricatives and bursts: phones recognised from it are less sure (40 GRID training sentences

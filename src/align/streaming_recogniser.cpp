@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "align/acoustic_model.h"
-#include "align/phone_language_model.h"
 #include "core/error.h"
 #include "phones/phone_set.h"
 
@@ -33,7 +32,6 @@ std::string phone_of(const char* name) {
 struct StreamingRecogniser::Impl {
   cmd_ln_t* config = nullptr;
   ps_decoder_t* decoder = nullptr;
-  Language language;
   double window_centre_offset = 0;
   int utterance_first_frame = 0;  // stream frame of the current recognition utterance's frame 0
   size_t fed_samples = 0;
@@ -41,19 +39,22 @@ struct StreamingRecogniser::Impl {
   double committed_until = 0;
   bool finished = false;
 
-  Impl(const AlignerOptions& options, Language language) : language(language) {
+  explicit Impl(const AlignerOptions& options) {
     align::capture_pocketsphinx_log();
     const std::filesystem::path dir = acoustic_model_directory(options);
     if (!std::filesystem::exists(dir / "mdef"))
       throw Error("phone recognition needs the pocketsphinx-en-us acoustic model in " + dir.string() +
                   "; install pocketsphinx-en-us or set VOCALIP_POCKETSPHINX_MODEL");
-    const PhoneLanguageModel lm(language, dir);
-    // Settings of PocketSphinx's phone recognition tutorial (beams 1e-20), with context-independent phones: about
-    // 40 times faster than with triphones (which run slower than real time on one core), and on GRID sentences
-    // about as accurate.
-    config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", dir.c_str(), "-allphone", lm.file().c_str(), "-allphone_ci", "yes",
-                         "-backtrace", "no", "-beam", "1e-20", "-pbeam", "1e-20", "-lw", lm.language_weight(), "-wip",
-                         lm.insertion_penalty(), "-remove_silence", "no", nullptr);
+    const std::filesystem::path phone_model = dir.parent_path() / "en-us-phone.lm.bin";
+    if (!std::filesystem::exists(phone_model))
+      throw Error("phone recognition needs the phone language model " + phone_model.string() +
+                  "; install pocketsphinx-en-us or set VOCALIP_POCKETSPHINX_MODEL");
+    // Settings of PocketSphinx's phone recognition tutorial (beams 1e-20, language weight 2; the insertion penalty is
+    // its default), with context-independent phones: about 40 times faster than with triphones (which run slower
+    // than real time on one core), and on GRID sentences about as accurate.
+    config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", dir.c_str(), "-allphone", phone_model.c_str(), "-allphone_ci", "yes",
+                         "-backtrace", "no", "-beam", "1e-20", "-pbeam", "1e-20", "-lw", "2.0", "-wip", "0.65", "-remove_silence",
+                         "no", nullptr);
     decoder = config ? ps_init(config) : nullptr;
     // A constructor that throws runs no destructor: whatever PocketSphinx allocated is released first.
     if (!decoder) {
@@ -104,7 +105,7 @@ struct StreamingRecogniser::Impl {
       if (base < 0) base = first;
       first -= base;
       last -= base;
-      const std::string phone = recognised_phone(language, phone_of(ps_seg_word(s)));
+      const std::string phone = phone_of(ps_seg_word(s));
       const double start = frame_time(utterance_first_frame + first), end = frame_time(utterance_first_frame + last + 1);
       if (!out.empty() && out.back().phone == phone)
         out.back().end = end;
@@ -136,8 +137,7 @@ struct StreamingRecogniser::Impl {
   }
 };
 
-StreamingRecogniser::StreamingRecogniser(const AlignerOptions& options, Language language)
-    : impl_(std::make_unique<Impl>(options, language)) {}
+StreamingRecogniser::StreamingRecogniser(const AlignerOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 StreamingRecogniser::~StreamingRecogniser() = default;
 
 void StreamingRecogniser::push(std::span<const std::int16_t> samples) {

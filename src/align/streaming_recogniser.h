@@ -1,10 +1,8 @@
 #pragma once
-// Phones of a live stream without a transcript: PocketSphinx's phone recognition (its allphone search over
-// context-independent phones with a phone language model, phone_language_model.h), fed frame by frame as the
-// audio arrives. The best partial hypothesis's phone segmentation is the timeline so far; commit() fixes it up to
-// a time (fixed-lag decision, as StreamingAligner's). English phones (ARPAbet; noise and silence become pauses),
-// or Japanese ones found through the English acoustic phones: the lips need the vowels and the consonant groups,
-// not the words.
+// English phones of a live stream without a transcript: PocketSphinx's phone recognition (its allphone search over
+// context-independent phones with pocketsphinx-en-us's phone language model), fed frame by frame as the audio
+// arrives. The best partial hypothesis's phone segmentation is the timeline so far; commit() fixes it up to a time
+// (fixed-lag decision, as StreamingAligner's). ARPAbet phones; noise and silence become pauses.
 //
 // Cost: the search is PocketSphinx's per 10 ms frame; reading the partial hypothesis traces back over the
 // current recognition utterance, which is restarted at a pause once it is longer than 10 s (at the latest at
@@ -19,9 +17,8 @@ namespace vocalip {
 
 class StreamingRecogniser : public StreamPhoneSource {
  public:
-  // Loads the acoustic model and the language's phone language model (phone_language_model.h). Japanese: the
-  // phones found are Japanese ones (data/phones/ja_recognised.tsv). Throws Error if the models are missing.
-  explicit StreamingRecogniser(const AlignerOptions& options = {}, Language language = Language::English);
+  // Loads the acoustic model and the phone language model. Throws Error if either is missing.
+  explicit StreamingRecogniser(const AlignerOptions& options = {});
   ~StreamingRecogniser() override;
 
   void push(std::span<const std::int16_t> samples) override;

@@ -26,7 +26,7 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     out.timeline = decode_japanese_phones(scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio), input.duration());
     if (progress) progress(1.0);
   } else {
-    out.timeline = recognise_phones(audio, {}, progress, language);
+    out.timeline = recognise_phones(audio, {}, progress);
   }
   out.timeline.low_confidence = narrow_band(audio);
   return out;

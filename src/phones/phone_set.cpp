@@ -100,24 +100,6 @@ const PhoneSet& phone_set(Language language) {
   return language == Language::English ? english : japanese;
 }
 
-std::string recognised_phone(Language language, const std::string& acoustic) {
-  static const std::map<std::string, std::string, std::less<>> japanese = [] {
-    std::map<std::string, std::string, std::less<>> table;
-    const PhoneSet& set = phone_set(Language::Japanese);
-    for (const auto& row : parse_tsv(embedded_or_throw("phones/ja_recognised.tsv"))) {
-      if (row.fields.size() != 2 || !set.find(row.fields[1]))
-        throw Error("phones/ja_recognised.tsv line " + std::to_string(row.line) + ": expected acoustic<TAB>Japanese phone");
-      table.emplace(row.fields[0], row.fields[1]);
-    }
-    return table;
-  }();
-  if (language == Language::English || acoustic == kPause) return acoustic;
-  auto it = japanese.find(acoustic);
-  if (it == japanese.end())
-    throw Error("internal: recognised phone '" + acoustic + "' has no Japanese phone in phones/ja_recognised.tsv");
-  return it->second;
-}
-
 std::string lip_group(const Timeline& timeline, size_t i) {
   const PhoneSet& set = phone_set(timeline.language);
   for (size_t j = i; j < timeline.segments.size(); ++j) {

@@ -24,8 +24,7 @@ class PhoneSet {
  public:
   // Parses a phone table (format: see data/phones/en.tsv). Throws Error naming the line on any problem:
   // unknown group, unknown target, acoustic phone missing from the English set, duplicates.
-  static PhoneSet parse(std::string_view table, std::string_view source_name,
-                        const PhoneSet* acoustic_set = nullptr);
+  static PhoneSet parse(std::string_view table, std::string_view source_name, const PhoneSet* acoustic_set = nullptr);
 
   const PhoneInfo* find(std::string_view phone) const;
   // Throws Error listing the phone and the set's name if unknown.
@@ -44,11 +43,6 @@ const std::vector<std::string>& lip_groups();
 
 // The built-in phone set of a language (parsed and validated on first use; thread-safe).
 const PhoneSet& phone_set(Language language);
-
-// The phone of `language` that an acoustic phone found by recognition without a transcript stands for: English
-// phones are their own, Japanese ones come from data/phones/ja_recognised.tsv. The pause is the pause. Throws
-// Error for a phone the table lacks.
-std::string recognised_phone(Language language, const std::string& acoustic);
 
 // The lip group of segment i of a timeline, resolving "next" (Japanese cl) to the following phone's group.
 std::string lip_group(const Timeline& timeline, size_t i);

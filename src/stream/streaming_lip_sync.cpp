@@ -106,7 +106,7 @@ struct StreamingLipSync::Impl {
         posteriors = &loop->posteriors();
         phone_source = std::move(loop);
       } else {
-        phone_source = std::make_unique<StreamingRecogniser>(options.aligner, language);
+        phone_source = std::make_unique<StreamingRecogniser>(options.aligner);
         own_posteriors = std::make_unique<LivePhonePosteriors>(options.aligner);
         posteriors = own_posteriors.get();
       }
