@@ -53,6 +53,27 @@ std::pair<size_t, size_t> expect_japanese_phones(const Timeline& timeline) {
   return {vowels, bilabials};
 }
 
+// Digital silence (all samples 0, as a caller's buffer may be; load_audio turns such files away) is one pause in
+// either language: the acoustic model alone hears OY in all-zero frames.
+TEST(JapaneseRecognition, SilenceIsOnePauseAndTheMouthStaysAtRest) {
+  Audio silence;
+  silence.samples.assign(3 * kAlignSampleRate, 0.0f);
+  for (Language language : {Language::Japanese, Language::English}) {
+    const VoiceOnlyPhones phones = voice_only_phones(silence, language, true);
+    const Timeline& timeline = phones.timeline;
+    EXPECT_TRUE(timeline.recognised);
+    EXPECT_EQ(timeline.language, language);
+    ASSERT_EQ(timeline.segments.size(), 1u);
+    EXPECT_EQ(timeline.segments[0].phone, kPause);
+    EXPECT_EQ(timeline.segments[0].end, 3.0);
+    SynthesisOptions options;
+    if (phones.posteriors) options.posteriors = &*phones.posteriors;
+    const SynthesisResult result = synthesize(timeline, default_model(), options);
+    for (const auto& weights : result.weights.weights)
+      for (double w : weights) EXPECT_EQ(w, 0.0);
+  }
+}
+
 TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
   testing::TempDir dir;
   const Audio audio = espeak_japanese(dir);

@@ -1,5 +1,8 @@
 #include "align/voice_only_phones.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "align/japanese_phone_decoder.h"
 #include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
@@ -15,6 +18,17 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
   const Audio& audio = resampled ? *resampled : input;
   VoiceOnlyPhones out;
+  // Digital silence: one pause. (The acoustic model hears a vowel in all-zero frames, OY at 0.3; load_audio turns
+  // such files away, but a caller's samples may be silent.)
+  const bool silent =
+      std::none_of(input.samples.begin(), input.samples.end(), [](float s) { return std::abs(s) >= kSilencePeak; });
+  if (silent && input.duration() > 0) {
+    out.timeline.recognised = true;
+    out.timeline.language = language;
+    out.timeline.segments.push_back({0, input.duration(), kPause, ""});
+    if (progress) progress(1.0);
+    return out;
+  }
   if (for_synthesis && language == Language::English) {
     // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
     out.posteriors = scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);

@@ -7,6 +7,8 @@
 namespace vocalip {
 
 inline constexpr int kAlignSampleRate = 16000;
+// A peak below this (-80 dBFS) is digital silence or dither: nothing to align or recognise.
+inline constexpr float kSilencePeak = 1e-4f;
 
 struct Audio {
   std::vector<float> samples;  // mono, in [-1, 1]
@@ -24,7 +26,6 @@ Audio load_audio(const std::filesystem::path& path);
 
 // Downmixes interleaved samples (channels >= 1) to mono and resamples to target_rate (libsamplerate).
 // Throws Error for channels < 1, rates < 1, or a sample count that is not whole frames.
-Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate,
-                        int target_rate = kAlignSampleRate);
+Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate, int target_rate = kAlignSampleRate);
 
 }  // namespace vocalip
