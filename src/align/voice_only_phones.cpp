@@ -4,6 +4,7 @@
 #include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "align/recognition_confidence.h"
 #include "core/error.h"
 
 namespace vocalip {
@@ -15,20 +16,30 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
   const Audio& audio = resampled ? *resampled : input;
   VoiceOnlyPhones out;
+  auto posteriors = [&] { return scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio); };
+  bool unsure = false;
   if (for_synthesis && language == Language::English) {
     // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
-    out.posteriors = scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
+    out.posteriors = posteriors();
     out.timeline = phone_loop_timeline(*out.posteriors, input.duration());
+    unsure = sound_in_pauses(audio, out.timeline) > kUnsurePauseShare;
   } else if (language == Language::Japanese) {
     // Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); the lips come from the
     // phones, as with a transcript (the English lip regression does not tell Japanese vowels apart).
     if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
-    out.timeline = decode_japanese_phones(scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio), input.duration());
+    const FramePosteriors scored = posteriors();
+    out.timeline = decode_japanese_phones(scored, input.duration());
+    unsure = recognition_unsure(audio, scored);  // the Japanese classes hear much of music as speech: the loop does not
     if (progress) progress(1.0);
   } else {
     out.timeline = recognise_phones(audio, {}, progress, language);
+    // PocketSphinx's phones tell music from speech less well than the loop's (bench/run_recognition_confidence.sh),
+    // so the posteriors are scored and the loop run for the check.
+    unsure = !audio.samples.empty() && recognition_unsure(audio, posteriors());
   }
-  out.timeline.low_confidence = narrow_band(audio);
+  if (narrow_band(audio)) out.warnings.push_back(kNarrowBandWarning);
+  if (unsure) out.warnings.push_back(kUnsureRecognitionWarning);
+  out.timeline.low_confidence = !out.warnings.empty();
   return out;
 }
 

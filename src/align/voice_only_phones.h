@@ -4,8 +4,11 @@
 // frame-level phone posteriors (kept: the lips are regressed from them) and a loop over them (phone_loop.h);
 // Japanese: Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); English phones alone,
 // as `align` gives them: PocketSphinx's phone decoding (phone_recognition.h).
-// The audio is resampled to 16 kHz once for all of it.
+// The audio is resampled to 16 kHz once for all of it. Where the recognition is unsure (narrow-band audio, or sound
+// that is mostly not speech: recognition_confidence.h), the timeline is low_confidence and the warnings say why.
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "align/aligner.h"
 #include "align/phone_posteriors.h"
@@ -16,8 +19,9 @@
 namespace vocalip {
 
 struct VoiceOnlyPhones {
-  Timeline timeline;  // low_confidence where the audio is narrow band (narrow_band, phone_recognition.h)
+  Timeline timeline;  // low_confidence where there are warnings
   std::optional<FramePosteriors> posteriors;
+  std::vector<std::string> warnings;  // one line each: kNarrowBandWarning, kUnsureRecognitionWarning
 };
 
 // scorer: one to reuse for the posteriors (null: a new one). Throws Error as recognise_phones does.

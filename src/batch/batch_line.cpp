@@ -5,7 +5,6 @@
 #include <fstream>
 
 #include "align/phone_posteriors.h"
-#include "align/phone_recognition.h"
 #include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
@@ -116,7 +115,8 @@ std::string animate_line(const BatchLine& line, const BatchResources& resources,
     // Without text there is no script to tell the language by: auto recognises English phones.
     const Language language = choose_language(line.lang, "");
     VoiceOnlyPhones phones = voice_only_phones(audio, language, true, {}, scorer(language));  // as `vocalip animate AUDIO`
-    if (warning && phones.timeline.low_confidence) *warning = kNarrowBandWarning;
+    for (const std::string& w : phones.warnings)
+      if (warning) *warning += (warning->empty() ? "" : "; ") + w;
     return export_bytes(
         animation_of(std::move(phones.timeline), duration, resources, phones.posteriors ? &*phones.posteriors : nullptr), format,
         export_options);

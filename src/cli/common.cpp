@@ -7,7 +7,6 @@
 
 #include "align/aligner.h"
 #include "align/phone_posteriors.h"
-#include "align/phone_recognition.h"
 #include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
@@ -133,7 +132,8 @@ Utterance read_utterance(const UtteranceInput& input, std::optional<Audio> audio
     VoiceOnlyPhones phones = voice_only_phones(*audio, language, for_synthesis, std::ref(progress));
     utterance.timeline = std::move(phones.timeline);
     utterance.posteriors = std::move(phones.posteriors);
-    if (utterance.timeline.low_confidence && !input.quiet) warn(kNarrowBandWarning, input.json_progress);
+    if (!input.quiet)
+      for (const std::string& warning : phones.warnings) warn(warning, input.json_progress);
     return utterance;
   }
   std::string text = utterance_text(input);

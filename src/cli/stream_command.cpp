@@ -6,6 +6,7 @@
 // protocol messages (OSC over UDP) as soon as it is out.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -14,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "align/recognition_confidence.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
@@ -34,9 +37,12 @@ struct StreamCommandOptions {
   std::string vmc_names = "vrm0";
 };
 
-// Without a transcript, the first seconds of the stream say whether it is narrow band (telephone audio), as
-// `animate AUDIO` judges a whole file: warned once, on stderr, when they have been heard (or at the end).
-constexpr double kNarrowBandCheckSeconds = 3;
+// Without a transcript, the first seconds of the stream say whether it is narrow band (telephone audio) and whether
+// its sound is mostly not speech (music, noise: recognition_confidence.h), as `animate AUDIO` judges a whole file:
+// warned once, on stderr, when they have been heard (or at the end). The second check scores their phone posteriors
+// once more, as `animate` does (about 0.03 s of CPU, once): the live ones of the first seconds hear loud noise as
+// speech, where a whole recording's do not.
+constexpr double kCheckSeconds = 3;
 
 void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv, VmcSender* vmc) {
   for (const StreamFrame& f : frames) {
@@ -79,10 +85,13 @@ int run_stream(const StreamCommandOptions& options) {
     std::printf(",width,height\n");
     std::fflush(stdout);
   }
-  Audio heard;  // the first kNarrowBandCheckSeconds, while the narrow-band check waits for them
+  Audio heard;  // the first kCheckSeconds, while the checks wait for them
   bool checked = with_text;
-  auto check_narrow_band = [&] {
+  auto check = [&] {
+    heard.samples.resize(std::min(heard.samples.size(), size_t(kCheckSeconds * kAlignSampleRate)));  // however it is cut
     if (!checked && narrow_band(heard)) warn(kNarrowBandWarning, false);
+    if (!checked && recognition_unsure(heard, PhonePosteriorScorer(stream_options.aligner).score(heard)))
+      warn(kUnsureRecognitionWarning, false);
     checked = true;
     heard.samples = {};
   };
@@ -106,13 +115,13 @@ int run_stream(const StreamCommandOptions& options) {
     write_frames(sync.push(samples), targets, csv, vmc ? &*vmc : nullptr);
     if (!checked) {
       for (std::int16_t v : samples) heard.samples.push_back(float(v) / 32768.0f);
-      if (heard.duration() >= kNarrowBandCheckSeconds) check_narrow_band();
+      if (heard.duration() >= kCheckSeconds) check();
     }
   }
   if (odd) throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
   if (sync.received_seconds() == 0)
     throw Error("no audio on stdin; pipe in raw 16 kHz mono s16le PCM, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 -");
-  check_narrow_band();
+  check();
   write_frames(sync.finish(), targets, csv, vmc ? &*vmc : nullptr);
   return 0;
 }
