@@ -36,3 +36,7 @@ target_compile_definitions(stream_soak PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VO
 add_executable(japanese_voice_only japanese_voice_only.cpp)
 target_link_libraries(japanese_voice_only PRIVATE vocalip_lib)
 target_compile_definitions(japanese_voice_only PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
+
+# Voice-only recognition confidence on development speech, music and noise: one table (bench/run_recognition_confidence.sh).
+add_executable(recognition_confidence recognition_confidence.cpp)
+target_link_libraries(recognition_confidence PRIVATE vocalip_lib)
