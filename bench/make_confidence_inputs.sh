@@ -7,7 +7,7 @@
 #   bench/make_confidence_inputs.sh DIR [GRID_PER_SPEAKER]
 set -eu
 out=${1:?usage: $0 DIR [GRID_PER_SPEAKER]}
-per_speaker=${2:-8}
+per_speaker=${2:-100000}
 repo=$(cd "$(dirname "$0")/.." && pwd)
 shared=${VOCALIP_SHARED_DATA:-$repo/../shared/data}
 mkdir -p "$out/made"
@@ -30,7 +30,7 @@ for f in "$shared"/cmu-arctic/*.wav "$shared"/emuR-ae-andosl/wav/*.wav "$shared"
   [ -f "$f" ] && add english-speech en "$f"
 done
 if [ -f /usr/share/pocketsphinx/test/data/goforward.raw ]; then
-  sox -t raw -r 16000 -e signed -b 16 -c 1 /usr/share/pocketsphinx/test/data/goforward.raw "$out/made/goforward.wav"
+  sox -R -t raw -r 16000 -e signed -b 16 -c 1 /usr/share/pocketsphinx/test/data/goforward.raw "$out/made/goforward.wav"
   add english-speech en "$out/made/goforward.wav"
 fi
 
@@ -83,7 +83,7 @@ EOF
 # Telephone: GRID training speech at 8 kHz.
 for speaker in s1 s2 s3; do
   f=$(ls "$shared/grid/$speaker/audio/"*.flac | sort | head -n 1)
-  sox "$f" -r 8000 "$out/made/telephone_$speaker.wav"
+  sox -R "$f" -r 8000 "$out/made/telephone_$speaker.wav"
   add telephone-speech en "$out/made/telephone_$speaker.wav"
 done
 

@@ -11,7 +11,8 @@
 // the Japanese phone classes' (japanese_phone_decoder.h, `--lang ja`) and PocketSphinx's (phone_recognition.h, English
 // `align`), which tell music from speech less well; the Japanese classes' phonotactic cost, minus the log class bigram
 // probability per class entered on their best path, the clue to English speech under --lang ja that was found (too
-// weak to warn on); and how many inputs are narrow band (phone_recognition.h).
+// weak to warn on), and how many inputs it puts above real Japanese speech's ("japanese-speech") largest; and how many inputs are
+// narrow band (phone_recognition.h).
 #include "align/recognition_confidence.h"
 
 #include <algorithm>
@@ -62,8 +63,8 @@ std::string range(std::vector<double> v) {
   return text;
 }
 
-std::string warned(const std::vector<double>& v) {
-  const long n = std::count_if(v.begin(), v.end(), [](double s) { return s > kUnsurePauseShare; });
+std::string above(const std::vector<double>& v, double threshold) {
+  const long n = std::count_if(v.begin(), v.end(), [&](double s) { return s > threshold; });
   char text[32];
   std::snprintf(text, sizeof text, "%ld / %zu", n, v.size());
   return text;
@@ -116,13 +117,16 @@ int main(int argc, char** argv) {
       kUnsurePauseShare, kCheckSeconds);
   std::printf(
       "| input (language spoken) | n | offline | warned | live | warned | Japanese classes' pauses | PocketSphinx's pauses | "
-      "Japanese bigram cost | narrow band |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+      "Japanese bigram cost | above real Japanese's largest | narrow band |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  const std::vector<double>& japanese = classes["japanese-speech (ja)"].bigram;
+  const double japanese_largest = japanese.empty() ? 0 : *std::max_element(japanese.begin(), japanese.end());
   for (const std::string& key : order) {
     const Shares& s = classes[key];
-    std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s | %s | %d |\n", key.c_str(), s.offline.size(), range(s.offline).c_str(),
-                warned(s.offline).c_str(), range(s.live).c_str(), warned(s.live).c_str(), range(s.japanese).c_str(),
-                range(s.pocketsphinx).c_str(), range(s.bigram).c_str(), s.narrow);
+    std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s | %s | %s | %d |\n", key.c_str(), s.offline.size(),
+                range(s.offline).c_str(), above(s.offline, kUnsurePauseShare).c_str(), range(s.live).c_str(),
+                above(s.live, kUnsurePauseShare).c_str(), range(s.japanese).c_str(), range(s.pocketsphinx).c_str(),
+                range(s.bigram).c_str(), above(s.bigram, japanese_largest).c_str(), s.narrow);
   }
   return 0;
 }

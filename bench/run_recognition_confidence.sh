@@ -4,7 +4,8 @@
 # pocketsphinx-testdata, Open JTalk and espeak-ng speech, sox music and noise, GRID at 8 kHz) and prints one table.
 # Never reads grid-eval or ja-eval.
 #
-#   bench/run_recognition_confidence.sh [GRID_PER_SPEAKER]     (default 8 of each GRID training speaker)
+#   bench/run_recognition_confidence.sh [GRID_PER_SPEAKER]     (default: every utterance of each GRID training speaker;
+#                                                             about 10 minutes of CPU, PocketSphinx's phones the most)
 set -eu
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=${VOCALIP_BUILD_DIR:-$repo/build}
@@ -12,5 +13,5 @@ cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" --target recognition_confidence -j2 >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$repo/bench/make_confidence_inputs.sh" "$tmp" "${1:-8}"
+"$repo/bench/make_confidence_inputs.sh" "$tmp" "${1:-100000}"
 "$build/bench/recognition_confidence" "$tmp/inputs.tsv"

@@ -1,7 +1,7 @@
 // Audio that is not clean speech in the language named, without a transcript (issue 12): music, telephone-rate audio,
 // speech in another language, noise into the live stream. Real audio made at test time (sox, espeak-ng), the same
 // every run: no crash, valid weights, the mouth at rest where nothing is spoken, and a warning where the recognition
-// is known to be unsure (narrow-band audio), none on clean speech.
+// is known to be unsure (narrow-band audio here; music and noise in unsure_recognition_test.cpp), none on clean speech.
 #include <gtest/gtest.h>
 
 #include <algorithm>

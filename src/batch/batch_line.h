@@ -54,7 +54,8 @@ struct LineWorker {
 
 // The output file's contents, exactly as `vocalip animate` writes them for the same inputs, with the worker's models.
 // warning is set (one line) where `vocalip animate` warns: the audio matches the transcript poorly, or, without a
-// transcript, it is narrow band. Throws Error with a one-line reason.
+// transcript, it is narrow band or most of its sound is not heard as speech (both: joined by "; "). Throws Error with a
+// one-line reason.
 std::string animate_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker,
                          std::string* warning = nullptr);
 
