@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,8 +42,8 @@ struct StreamCommandOptions {
 // Without a transcript, the first seconds of the stream say whether it is narrow band (telephone audio) and whether
 // its sound is mostly not speech (music, noise: recognition_confidence.h), as `animate AUDIO` judges a whole file:
 // warned once, on stderr, when they have been heard (or at the end). The second check scores their phone posteriors
-// once more, as `animate` does (about 0.03 s of CPU, once): the live ones of the first seconds hear loud noise as
-// speech, where a whole recording's do not.
+// once more, as `animate` does (about 0.03 s of CPU, once, beside the stream): the live ones of the first seconds hear
+// loud noise as speech, where a whole recording's do not.
 constexpr double kCheckSeconds = 3;
 
 void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv, VmcSender* vmc) {
@@ -87,11 +89,23 @@ int run_stream(const StreamCommandOptions& options) {
   }
   Audio heard;  // the first kCheckSeconds, while the checks wait for them
   bool checked = with_text;
+  // The second check runs beside the stream, on a thread of its own, so that no piece waits for its 0.03 s; its
+  // warning is written when it is done (at the latest before the last frames).
+  std::optional<PhonePosteriorScorer> check_scorer;
+  if (!with_text) check_scorer.emplace(stream_options.aligner);
+  std::future<bool> unsure;
+  auto warn_if_unsure = [&](bool wait) {
+    if (!unsure.valid() || (!wait && unsure.wait_for(std::chrono::seconds(0)) != std::future_status::ready)) return;
+    if (unsure.get()) warn(kUnsureRecognitionWarning, false);
+    check_scorer.reset();  // its acoustic model is needed no more
+  };
   auto check = [&] {
+    if (checked) return;
     heard.samples.resize(std::min(heard.samples.size(), size_t(kCheckSeconds * kAlignSampleRate)));  // however it is cut
-    if (!checked && narrow_band(heard)) warn(kNarrowBandWarning, false);
-    if (!checked && recognition_unsure(heard, PhonePosteriorScorer(stream_options.aligner).score(heard)))
-      warn(kUnsureRecognitionWarning, false);
+    if (narrow_band(heard)) warn(kNarrowBandWarning, false);
+    unsure = std::async(std::launch::async, [&scorer = *check_scorer, audio = std::move(heard)] {
+      return recognition_unsure(audio, scorer.score(audio));
+    });
     checked = true;
     heard.samples = {};
   };
@@ -117,11 +131,13 @@ int run_stream(const StreamCommandOptions& options) {
       for (std::int16_t v : samples) heard.samples.push_back(float(v) / 32768.0f);
       if (heard.duration() >= kCheckSeconds) check();
     }
+    warn_if_unsure(false);
   }
   if (odd) throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
   if (sync.received_seconds() == 0)
     throw Error("no audio on stdin; pipe in raw 16 kHz mono s16le PCM, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 -");
   check();
+  warn_if_unsure(true);
   write_frames(sync.finish(), targets, csv, vmc ? &*vmc : nullptr);
   return 0;
 }
