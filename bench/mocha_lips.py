@@ -3,7 +3,8 @@
 reading "This was easy for us." (../shared/data/mocha-timit-fsew0_001; one utterance, research licence: read here,
 never copied). The reference is the lip aperture of the EMA coils (upper lip y - lower lip y, 500 Hz); each build's
 `vocalip animate` lip height (the estimated trajectory at 30 fps) is scored by Pearson r on the speech frames (from
-the first label that is not silence to the last, 0.25-1.77 s) and on the whole clip, with the transcript and without.
+the first label that is not silence to the last, 0.25-1.77 s) and on the whole clip, with the transcript and without;
+and live, `vocalip stream` without text (the audio as 16 kHz s16le PCM by sox; the height of its frames).
 
   bench/mocha_lips.py VOCALIP [VOCALIP...]   (several builds side by side: old against new)
 """
@@ -55,10 +56,20 @@ def main():
                 doc = json.load(open(out))
                 height = doc["lip"]["height"]
                 frame_times = [i / doc["fps"] for i in range(len(height))]
-                ref = [at(times, aperture, t) for t in frame_times]
-                speech = [i for i, t in enumerate(frame_times) if SPEECH[0] <= t <= SPEECH[1]]
-                r_speech = pearson([height[i] for i in speech], [ref[i] for i in speech])
-                print(f"| {binary} | {label} | {r_speech:.3f} | {pearson(height, ref):.3f} |")
+                report(binary, label, frame_times, height, times, aperture)
+            pcm = subprocess.run(["sox", wav, "-t", "raw", "-r", "16000", "-c", "1", "-e", "signed", "-b", "16", "-"],
+                                 check=True, capture_output=True).stdout
+            lines = subprocess.run([binary, "stream"], input=pcm, check=True, capture_output=True).stdout.splitlines()
+            frames = [json.loads(line) for line in lines if line.strip()]
+            report(binary, "voice only, live (stream)", [f["t"] for f in frames], [f["height"] for f in frames], times,
+                   aperture)
+
+
+def report(binary, label, frame_times, height, times, aperture):
+    ref = [at(times, aperture, t) for t in frame_times]
+    speech = [i for i, t in enumerate(frame_times) if SPEECH[0] <= t <= SPEECH[1]]
+    r_speech = pearson([height[i] for i in speech], [ref[i] for i in speech])
+    print(f"| {binary} | {label} | {r_speech:.3f} | {pearson(height, ref):.3f} |")
 
 
 if __name__ == "__main__":

@@ -232,6 +232,8 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     training.max_instances_per_key = static_cast<int>(value);
   else if (name == "regressed_closure_threshold")
     o.regressed_closure_threshold = value;
+  else if (name == "regressed_closure_height_weight")
+    o.regressed_closure_height_weight = value;
   else if (name == "regression_ridge")
     regression.ridge = value;
   else if (name == "posterior_scale")

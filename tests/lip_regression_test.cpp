@@ -139,6 +139,31 @@ TEST(LipRegression, ClearPeaksOfClosedBecomeBilabialsWhereTheTimelineHasNone) {
   EXPECT_EQ(with_regressed_closures(t, r, 2).segments, t.segments);
 }
 
+// With the regressed height weighed in, a peak of "closed" where the regressed lips are open is no closure, and an
+// equal one where they are near shut still is.
+TEST(LipRegression, ClosuresWhereTheRegressedLipsAreOpenNeedMoreEvidence) {
+  Timeline t;
+  t.recognised = true;
+  t.segments = {{0, 0.3, "sil", ""}, {0.3, 0.7, "AA", ""}, {0.7, 1.2, "IY", ""}, {1.2, 1.5, "sil", ""}};
+  RegressedLips r;
+  r.lips = {0, 100, std::vector<LipSample>(151)};
+  r.closed.assign(151, 0.0);
+  for (int centre : {50, 100})
+    for (int i = centre - 4; i <= centre + 4; ++i) r.closed[size_t(i)] = 0.5 * (1 - std::abs(i - centre) / 5.0);
+  for (int i = 30; i < 70; ++i) r.lips.samples[size_t(i)].height = 0.8;    // open around the first peak
+  for (int i = 70; i < 120; ++i) r.lips.samples[size_t(i)].height = 0.05;  // near shut around the second
+  auto closures = [&](double height_weight) {
+    std::vector<double> at;
+    for (const PhoneSegment& s : with_regressed_closures(t, r, 0.3, height_weight).segments)
+      if (s.phone == "M") at.push_back((s.start + s.end) / 2);
+    return at;
+  };
+  EXPECT_EQ(closures(0).size(), 2u);
+  const std::vector<double> weighed = closures(0.5);
+  ASSERT_EQ(weighed.size(), 1u);
+  EXPECT_NEAR(weighed[0], 1.0, 1e-9);
+}
+
 // A closure across a phone boundary cuts both phones; one too near the last added is dropped; one at the end is cut
 // at the end of the timeline.
 TEST(LipRegression, RegressedClosuresAcrossBoundariesAndAtTheEnd) {

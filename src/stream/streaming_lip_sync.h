@@ -58,9 +58,11 @@ struct StreamOptions {
   // two before its frame (the regression sees 90 ms ahead), and a slow seam then keeps the mouth from shutting (GRID
   // validation, bench/synthesis_accuracy --only-live: a rig's mouth shut at the transcript's p/b/m per speaker, pooled
   // height r trajectory / shown: seam 0.05 s and threshold 0.3 68.6-100 %, 0.656 / 0.621; 0.03 s and 0.25 68.8-100 %,
-  // 0.658 / 0.616; 0.02 s and 0.2 75-100 %, 0.659 / 0.600, every speaker but s26 at least 92 %).
+  // 0.658 / 0.616; 0.02 s and 0.2 75-100 %, 0.659 / 0.600, every speaker but s26 at least 92 %; with the evidence less
+  // half the regressed height, SynthesisOptions::regressed_closure_height_weight: 0.1 75-100 %, 0.659 / 0.621, s31
+  // 85.7 %; 0.05 81.2-100 %, 0.659 / 0.622, every speaker but s26 at least 91.4 %).
   double live_seam_seconds = 0.02;
-  double live_closure_threshold = 0.2;
+  double live_closure_threshold = 0.05;
   // Without a transcript, the s of phones before the frame that each window holds, instead of `history`: the
   // window's cost grows with its length, and the regressed lips need none of it (GRID validation, live height r
   // trajectory / shown at seam 0.05 s and threshold 0.3: 0.5 s 0.656 / 0.623, 1 s 0.655 / 0.623; with the expected

@@ -63,7 +63,8 @@ RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegressio
   return out;
 }
 
-Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed, double threshold) {
+Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed, double threshold,
+                                 double height_weight) {
   std::vector<double> own;  // centres of the timeline's bilabials, in time order
   for (size_t i = 0; i < timeline.segments.size(); ++i)
     if (lip_group(timeline, i) == "bilabial") own.push_back((timeline.segments[i].start + timeline.segments[i].end) / 2);
@@ -76,7 +77,8 @@ Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& 
     double begin, end;
   };
   std::vector<Closure> added;
-  const std::vector<double>& closed = regressed.closed;
+  std::vector<double> closed = regressed.closed;
+  for (size_t i = 0; i < closed.size(); ++i) closed[i] -= height_weight * regressed.lips.samples[i].height;
   const long reach = std::lround(kRegressedClosureSpacingSeconds / 2 * regressed.lips.sample_rate);
   const double first = timeline.segments.front().start, last = timeline.segments.back().end;
   double previous = -1e300;  // the centre of the last one added

@@ -45,20 +45,25 @@ struct RegressedLips {
 // mouth at rest. Throws Error as regression_features does.
 RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegression& regression, double duration);
 
-// Closures found by the regression: how high a peak of "closed" must be, how far apart two must be, and how long the
-// bilabial segment made of one is. The threshold was chosen on the GRID validation folds (bench/synthesis_accuracy
-// --voice-only, a rig's mouth shut at the transcript's p/b/m, per speaker; pooled shown height r): none 38-83 %,
-// 0.649; 0.5 62-98 %, 0.648; 0.4 69-100 %, 0.646; 0.3 81-100 %, 0.643 (with the mean over
-// instances: 0.3 85.7-100 %, 0.643; 0.25 87.5-100 %, 0.632; 0.2 93.8-100 %, 0.618: every speaker
-// above 90 % costs 0.025 of r).
-inline constexpr double kRegressedClosureThreshold = 0.3;
+// Closures found by the regression: how high a peak of the evidence ("closed" less kRegressedClosureHeightWeight times
+// the regressed height) must be, how far apart two must be, and how long the bilabial segment made of one is. Chosen
+// on the GRID validation folds (bench/synthesis_accuracy --voice-only, a rig's mouth shut at the transcript's p/b/m,
+// per speaker; pooled shown height r): "closed" alone: none 38-83 %, 0.649; 0.5 62-98 %, 0.648; 0.4 69-100 %, 0.646;
+// 0.3 81-100 %, 0.643 (with the mean over instances: 0.3 85.7-100 %, 0.643; 0.25 87.5-100 %, 0.632; 0.2 93.8-100 %,
+// 0.618: every speaker above 90 % cost 0.025 of r). Less half the height: 0.15 87.5-100 %, 0.645; 0.1 93.8-100 %,
+// 0.642: the open vowels, where "closed" has false peaks, no longer shut, so a lower threshold finds the faint true ones.
+inline constexpr double kRegressedClosureThreshold = 0.1;
+inline constexpr double kRegressedClosureHeightWeight = 0.5;
 inline constexpr double kRegressedClosureSpacingSeconds = 0.1;
 inline constexpr double kRegressedClosureSeconds = 0.06;
 
 // The timeline with a bilabial ("M", cut out of the segments it overlaps) centred on every peak of regressed.closed
 // above threshold that is no closer than kRegressedClosureSpacingSeconds to a bilabial of the timeline already.
+// Each sample's evidence of a closure is its "closed" less height_weight times its regressed height (the lips the
+// regression opens are not shut).
 Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed,
-                                 double threshold = kRegressedClosureThreshold);
+                                 double threshold = kRegressedClosureThreshold,
+                                 double height_weight = kRegressedClosureHeightWeight);
 
 // The file format (data/recognition/en_lip_regression.tsv): rows "classes NAME...", "taps OFFSET...",
 // "tap_frames N", "width BIAS COEFFICIENT...", "height ...", "closed ..."; '#' comments. Throws Error naming source and line.

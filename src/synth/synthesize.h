@@ -51,8 +51,10 @@ struct SynthesisOptions {
   // English with a transcript (a timeline not recognised) and posteriors: the share of the regressed lips mixed into
   // the unit-selected ones (0: posteriors unused). The transcript's bilabials close the mouth; none are added.
   double transcript_regression_weight = kTranscriptRegressionWeight;
-  // Peaks of the regression's "closed" above this become bilabials for the blend fit (synth/lip_regression.h).
+  // Peaks of the regression's "closed", less height_weight times its height, above the threshold become bilabials for
+  // the blend fit (synth/lip_regression.h).
   double regressed_closure_threshold = kRegressedClosureThreshold;
+  double regressed_closure_height_weight = kRegressedClosureHeightWeight;
 };
 
 struct SynthesisResult {
