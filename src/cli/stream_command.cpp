@@ -89,22 +89,19 @@ int run_stream(const StreamCommandOptions& options) {
   }
   Audio heard;  // the first kCheckSeconds, while the checks wait for them
   bool checked = with_text;
-  // The second check runs beside the stream, on a thread of its own, so that no piece waits for its 0.03 s; its
-  // warning is written when it is done (at the latest before the last frames).
-  std::optional<PhonePosteriorScorer> check_scorer;
-  if (!with_text) check_scorer.emplace(stream_options.aligner);
+  // The second check runs beside the stream, on a thread of its own (loading its scorer there too), so that no piece
+  // waits for its 0.03 s; its warning is written when it is done (at the latest before the last frames).
   std::future<bool> unsure;
   auto warn_if_unsure = [&](bool wait) {
     if (!unsure.valid() || (!wait && unsure.wait_for(std::chrono::seconds(0)) != std::future_status::ready)) return;
     if (unsure.get()) warn(kUnsureRecognitionWarning, false);
-    check_scorer.reset();  // its acoustic model is needed no more
   };
   auto check = [&] {
     if (checked) return;
     heard.samples.resize(std::min(heard.samples.size(), size_t(kCheckSeconds * kAlignSampleRate)));  // however it is cut
     if (narrow_band(heard)) warn(kNarrowBandWarning, false);
-    unsure = std::async(std::launch::async, [&scorer = *check_scorer, audio = std::move(heard)] {
-      return recognition_unsure(audio, scorer.score(audio));
+    unsure = std::async(std::launch::async, [aligner = stream_options.aligner, audio = std::move(heard)] {
+      return recognition_unsure(audio, PhonePosteriorScorer(aligner).score(audio));
     });
     checked = true;
     heard.samples = {};
