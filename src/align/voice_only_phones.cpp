@@ -1,8 +1,5 @@
 #include "align/voice_only_phones.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include "align/japanese_phone_decoder.h"
 #include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
@@ -21,9 +18,7 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
   VoiceOnlyPhones out;
   // Digital silence: one pause. (The acoustic model hears a vowel in all-zero frames, OY at 0.3; load_audio turns
   // such files away, but a caller's samples may be silent.)
-  const bool silent =
-      std::none_of(input.samples.begin(), input.samples.end(), [](float s) { return std::abs(s) >= kSilencePeak; });
-  if (silent && input.duration() > 0) {
+  if (is_silent(input) && input.duration() > 0) {
     out.timeline.recognised = true;
     out.timeline.language = language;
     out.timeline.segments.push_back({0, input.duration(), kPause, ""});

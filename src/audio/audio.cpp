@@ -101,12 +101,6 @@ void clamp_to_full_scale(std::vector<float>& samples) {
   for (float& sample : samples) sample = std::clamp(sample, -1.0f, 1.0f);
 }
 
-float peak(const std::vector<float>& samples) {
-  float largest = 0;
-  for (float sample : samples) largest = std::max(largest, std::abs(sample));
-  return largest;
-}
-
 struct SoundFileCloser {
   void operator()(SNDFILE* file) const { sf_close(file); }
 };
@@ -114,8 +108,10 @@ using SoundFile = std::unique_ptr<SNDFILE, SoundFileCloser>;
 
 SoundFile open_sound_file(const std::filesystem::path& path, SF_INFO& info) {
   std::error_code error;
-  if (!std::filesystem::exists(path, error)) throw Error("audio file not found: " + quoted(path) + "; check the path");
-  if (std::filesystem::is_directory(path, error)) throw Error("audio path is a folder, not a file: " + quoted(path));
+  if (!std::filesystem::exists(path, error))
+    throw Error("audio file not found: " + quoted(path) + "; check the path");
+  if (std::filesystem::is_directory(path, error))
+    throw Error("audio path is a folder, not a file: " + quoted(path));
   info = SF_INFO{};
   SoundFile file(sf_open(path.c_str(), SFM_READ, &info));
   if (!file) {
@@ -127,16 +123,16 @@ SoundFile open_sound_file(const std::filesystem::path& path, SF_INFO& info) {
 }
 
 Error too_long(const std::filesystem::path& path) {
-  return Error("audio is longer than " + std::to_string(int(limits::kMediaSeconds / 3600)) +
-               " hours, the most vocalip reads: " + quoted(path) + "; split the recording");
+  return Error("audio is longer than " + std::to_string(int(limits::kMediaSeconds / 3600)) + " hours, the most vocalip reads: " +
+               quoted(path) + "; split the recording");
 }
 
 // Before decoding: what the header declares must lie within the limits (core/input_limits.h).
 void check_declared_size(const SF_INFO& info, const std::filesystem::path& path) {
   if (info.samplerate < limits::kAudioMinRate || info.samplerate > limits::kAudioMaxRate)
     throw Error("audio sample rate " + std::to_string(info.samplerate) + " Hz is outside " +
-                std::to_string(limits::kAudioMinRate) + "-" + std::to_string(limits::kAudioMaxRate) + " Hz: " + quoted(path) +
-                "; the file is damaged or not speech audio");
+                std::to_string(limits::kAudioMinRate) + "-" + std::to_string(limits::kAudioMaxRate) +
+                " Hz: " + quoted(path) + "; the file is damaged or not speech audio");
   if (info.frames <= 0 || info.frames == SF_COUNT_MAX) return;  // unknown length: checked while decoding
   if (double(info.frames) / info.samplerate > limits::kMediaSeconds) throw too_long(path);
   if (double(info.frames) * info.channels * sizeof(float) > double(limits::kAudioDeclaredBytes))
@@ -147,8 +143,9 @@ void check_declared_size(const SF_INFO& info, const std::filesystem::path& path)
 void check_usable(const Audio& audio, const std::filesystem::path& path) {
   if (audio.samples.empty()) throw Error("audio file is empty (no samples): " + quoted(path));
   if (audio.duration() < kShortestDuration)
-    throw Error("audio is too short to align (" + seconds_text(audio.duration()) + ", at least 0.1 s needed): " + quoted(path));
-  if (peak(audio.samples) < kSilencePeak)
+    throw Error("audio is too short to align (" + seconds_text(audio.duration()) + ", at least 0.1 s needed): " +
+                quoted(path));
+  if (is_silent(audio))
     throw Error("audio is silent (peak below -80 dBFS): " + quoted(path) + "; check the recording or its gain");
 }
 
@@ -158,7 +155,8 @@ Audio load_audio(const std::filesystem::path& path) {
   SF_INFO info;
   SoundFile file = open_sound_file(path, info);
   if (info.frames == 0) throw Error("audio file is empty (no samples): " + quoted(path));
-  if (info.channels < 1 || info.samplerate < 1) throw Error("audio file has no channels or no sample rate: " + quoted(path));
+  if (info.channels < 1 || info.samplerate < 1)
+    throw Error("audio file has no channels or no sample rate: " + quoted(path));
   check_declared_size(info, path);
 
   Audio audio;
@@ -187,11 +185,16 @@ Audio load_audio(const std::filesystem::path& path) {
   return audio;
 }
 
+bool is_silent(const Audio& audio) {
+  // A peak below -80 dBFS is digital silence or dither: nothing to align or recognise.
+  return std::none_of(audio.samples.begin(), audio.samples.end(), [](float s) { return std::abs(s) >= 1e-4f; });
+}
+
 Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate, int target_rate) {
   if (channels < 1) throw Error("audio must have at least one channel (got " + std::to_string(channels) + ")");
   if (sample_rate < 1 || target_rate < 1)
-    throw Error("sample rates must be positive (got " + std::to_string(sample_rate) + " and " + std::to_string(target_rate) +
-                ")");
+    throw Error("sample rates must be positive (got " + std::to_string(sample_rate) + " and " +
+                std::to_string(target_rate) + ")");
   if (interleaved.size() % size_t(channels) != 0)
     throw Error("interleaved audio of " + std::to_string(interleaved.size()) + " samples is not whole frames of " +
                 std::to_string(channels) + " channels");

@@ -7,8 +7,6 @@
 namespace vocalip {
 
 inline constexpr int kAlignSampleRate = 16000;
-// A peak below this (-80 dBFS) is digital silence or dither: nothing to align or recognise.
-inline constexpr float kSilencePeak = 1e-4f;
 
 struct Audio {
   std::vector<float> samples;  // mono, in [-1, 1]
@@ -24,8 +22,13 @@ struct Audio {
 // decoding): longer than 4 hours, a sample rate outside 1-768 kHz, more than 32 GB of declared samples.
 Audio load_audio(const std::filesystem::path& path);
 
+// Whether every sample lies below -80 dBFS (digital silence or dither; true for no samples): load_audio refuses such a
+// file, and the voice-only phones of such samples are one pause.
+bool is_silent(const Audio& audio);
+
 // Downmixes interleaved samples (channels >= 1) to mono and resamples to target_rate (libsamplerate).
 // Throws Error for channels < 1, rates < 1, or a sample count that is not whole frames.
-Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate, int target_rate = kAlignSampleRate);
+Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate,
+                        int target_rate = kAlignSampleRate);
 
 }  // namespace vocalip

@@ -24,7 +24,8 @@ class PhoneSet {
  public:
   // Parses a phone table (format: see data/phones/en.tsv). Throws Error naming the line on any problem:
   // unknown group, unknown target, acoustic phone missing from the English set, duplicates.
-  static PhoneSet parse(std::string_view table, std::string_view source_name, const PhoneSet* acoustic_set = nullptr);
+  static PhoneSet parse(std::string_view table, std::string_view source_name,
+                        const PhoneSet* acoustic_set = nullptr);
 
   const PhoneInfo* find(std::string_view phone) const;
   // Throws Error listing the phone and the set's name if unknown.
