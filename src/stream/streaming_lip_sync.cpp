@@ -85,19 +85,20 @@ struct StreamingLipSync::Impl {
       : model(m), language(transcript ? transcript->language : o.recognised_language), options(o) {
     check(options);
     recognised = !transcript;
+    const LipRegression* live_regression = options.live_regression ? options.live_regression : &default_live_lip_regression();
     if (transcript) {
       phone_source = std::make_unique<StreamingAligner>(*transcript, options.aligner);
       // English: the live regression's lips mixed into the units' as `animate` mixes the offline one's (synthesize.h).
       if (language == Language::English && options.synthesis.transcript_regression_weight > 0 &&
-          !default_live_lip_regression().classes.empty()) {
-        regression = options.live_regression ? options.live_regression : &default_live_lip_regression();
+          !live_regression->classes.empty()) {
+        regression = live_regression;
         own_posteriors = std::make_unique<LivePhonePosteriors>(options.aligner);
         posteriors = own_posteriors.get();
       }
     } else if (language == Language::Japanese) {
       phone_source = std::make_unique<StreamingJapaneseDecoder>(options.aligner);  // as `animate --lang ja`
     } else {
-      regression = options.live_regression ? options.live_regression : &default_live_lip_regression();
+      regression = live_regression;
       if (regression->classes.empty()) throw Error("this build has no live lip regression for lips from the voice alone");
       // The posteriors a window reads reach back its history and the regression's taps (a second is ample).
       const double keep = options.live_recognition_history + 1;
