@@ -167,6 +167,37 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
   EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.7);
 }
 
+// A stream's first frames are scored before its running cepstral mean has settled, and there the path starting in
+// the first word can beat the leading pause for a few frames: committed, the word's first phone stretched over the
+// whole pause and the mouth opened for its vowel before the speaker did (a bilabial first word lost its closure:
+// GRID's "bin ..." of speakers s3 and s5). The first word starts where the offline alignment has it, for every
+// utterance of the speakers s1 is not that begins with a bilabial, 0.4 s or more into the recording.
+TEST(Stream, TheFirstWordStartsWhereTheVoiceDoesNotWithTheStream) {
+  VOCALIP_REQUIRE_SHARED_DATA("grid");
+  const auto grid = shared_data() / "grid";
+  Aligner aligner;
+  size_t checked = 0;
+  for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::Training)) {
+    if (id.speaker == kGridMainSpeaker || id.transcript.rfind("b", 0) != 0) continue;
+    const Audio audio = load_audio(grid / id.speaker / "audio" / (id.id + ".flac"));
+    const Utterance u{to_pcm(audio.samples), grid_transcript(id.transcript), audio.duration()};
+    const Timeline offline = aligner.align(as_audio(u.pcm), u.transcript);
+    if (offline.segments.front().phone != kPause || offline.segments.front().end < 0.4) continue;
+    StreamingLipSync sync(default_model(), u.transcript);
+    stream_all(sync, u.pcm, 1600);
+    const Timeline streamed = sync.timeline();
+    auto first_vowel = [](const Timeline& t) {
+      return *std::find_if(t.segments.begin(), t.segments.end(), [&](const PhoneSegment& s) {
+        return s.phone != kPause && phone_set(t.language).at(s.phone).kind == PhoneKind::Vowel;
+      });
+    };
+    const PhoneSegment offline_first = first_vowel(offline), streamed_first = first_vowel(streamed);
+    EXPECT_NEAR(streamed_first.start, offline_first.start, 0.05) << id.speaker << " " << id.id << ": " << id.transcript;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10u);
+}
+
 // Without a transcript, the lips come from the voice alone: the frames still do not depend on the pieces the audio
 // comes in, stay in [0, 1], and follow the lips of the offline result with the transcript of the same audio better
 // than the stream did before the live regression (the height, the lip trajectory and the one the weights show, on

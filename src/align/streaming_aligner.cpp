@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "align/acoustic_model.h"
 #include "align/alignment_graph.h"
@@ -12,6 +13,15 @@ namespace vocalip {
 namespace {
 
 using align::kFrameSeconds;
+
+// Leaving a pause is committed (StreamingAligner::commit) once staying in it costs this much more than the best
+// path (score units: 100 nats), or this many frames (10 ms) after the best path left it. While a GRID speaker is
+// still silent, staying in the leading pause is 40-190 units behind a path that put the first word into it; once
+// the voice begins, it soon falls 700 or more behind. On the 64 utterances of the speakers other than s1 that begin
+// with a bilabial 0.4 s or more in, the stream's first vowel started up to 0.53 s early on 19 without this hold,
+// on 7 with 300 units, on 1 (0.17 s) with 600, and within 0.02 s on all with 1000 and with 2000.
+constexpr float kPauseStillLikelyCost = 1000;
+constexpr int kLongestPauseExitHold = 100;
 
 // A place in the transcript: the g-th phone (over all words) is 2g + 1, the pause before it 2g, the pause
 // after the last phone 2 * phones. Paths through the graph only ever move forward in this order.
@@ -28,6 +38,7 @@ struct StreamingAligner::Impl {
   align::AlignmentGraph graph;
   align::ViterbiSearch search;
   std::vector<int> position_of_node;
+  std::vector<int> pause_node_of_position;  // -1 at phones
   std::vector<Place> place_of_position;
   struct Entry {
     int position;
@@ -61,6 +72,9 @@ struct StreamingAligner::Impl {
         position_of_node.push_back(2 * first_phone_of_word[size_t(after + 1)]);
       }
     }
+    pause_node_of_position.assign(place_of_position.size(), -1);
+    for (size_t n = 0; n < graph.nodes.size(); ++n)
+      if (graph.nodes[n].word < 0) pause_node_of_position[size_t(position_of_node[n])] = int(n);
     model.start_live();
   }
 
@@ -100,6 +114,23 @@ struct StreamingAligner::Impl {
     if (committed.empty() && frames > 0) committed.push_back({0, 0.0});
     committed_frames = frames;
     search.forget_before(committed_frames);
+  }
+
+  // Where a commit up to `frames` by the path `nodes` stops: where the path leaves the pause the stream is in, while
+  // staying in that pause is still nearly as likely. A path that leaves a pause early (a breath; the first frames of a
+  // stream, scored before the running cepstral mean settles, where a path that puts the first word there beats the
+  // leading pause) is taken back by the frames after it as long as nothing fixed it: committed, the word would stay
+  // where it was put, its first phone stretched over the pause, its vowel opening the mouth before the voice does.
+  int pause_held_until(int frames, const std::vector<int>& nodes) const {
+    const int last = last_position();
+    if (last >= 0 && place_of_position[size_t(last)].word >= 0) return frames;
+    const int pause = std::max(last, 0);
+    for (int f = committed_frames; f < frames && f - committed_frames < int(nodes.size()); ++f) {
+      if (position_of_node[size_t(nodes[size_t(f - committed_frames)])] <= pause) continue;
+      const bool still_likely = search.cost_behind_best(pause_node_of_position[size_t(pause)]) < kPauseStillLikelyCost;
+      return still_likely && search.frames() - f < kLongestPauseExitHold ? f : frames;
+    }
+    return frames;
   }
 
   PhoneSegment segment_of(int position, double start, double end) const {
@@ -153,7 +184,10 @@ void StreamingAligner::commit(double t) {
   int frames = s.committed_frames;
   while (frames < s.search.frames() && s.frame_time(frames) < t) ++frames;
   if (frames == s.committed_frames) return;
-  s.commit_frames(frames, s.search.best_partial_nodes(s.committed_frames));
+  const std::vector<int> nodes = s.search.best_partial_nodes(s.committed_frames);
+  frames = s.pause_held_until(frames, nodes);
+  if (frames == s.committed_frames) return;
+  s.commit_frames(frames, nodes);
 }
 
 StreamPhones StreamingAligner::phones(double since) const {

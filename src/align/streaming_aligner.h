@@ -7,7 +7,8 @@
 // gives the phones up to now; commit() fixes the frames up to a time by that path (a fixed-lag decision: the
 // caller commits what lies far enough behind the newest frame), and they never change again. Where a later
 // best path disagrees with what is committed, it is read as still being in the last committed phone, so the
-// committed timeline only ever grows and stays in transcript order.
+// committed timeline only ever grows and stays in transcript order. Leaving a pause is committed only once
+// staying in it has become unlikely (a path that puts a word into the silence before it is taken back first).
 //
 // Cost per frame is the search's band (bounded as Aligner's); a commit traces back only over the frames not
 // yet committed, and the search forgets the committed frames, so memory does not grow with the stream's
@@ -41,7 +42,8 @@ class StreamingAligner : public StreamPhoneSource {
   // Seconds: where the audio that the scored frames cover ends (frame boundaries are halfway between
   // analysis-window centres, as Aligner's).
   double scored_until() const override;
-  // Fixes the phones up to time t (clamped to scored_until()).
+  // Fixes the phones up to time t (clamped to scored_until()), or only up to where the best path leaves a pause
+  // while staying in it is still likely (then the next commits go on from there).
   void commit(double t) override;
   // The phones from the committed one containing time `since` on, as described at StreamPhones.
   StreamPhones phones(double since) const override;

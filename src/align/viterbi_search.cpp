@@ -1,6 +1,7 @@
 #include "align/viterbi_search.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace vocalip::align {
 
@@ -213,6 +214,15 @@ std::vector<int> ViterbiSearch::best_partial_nodes(int first_frame) const {
   if (best_node < 0 || !trace_back(best_node, best_state, std::max(first_frame, first_kept_frame_), node_of_frame))
     node_of_frame.clear();
   return node_of_frame;
+}
+
+float ViterbiSearch::cost_behind_best(int node) const {
+  if (frames() == 0 || node < first_active_ || node > last_active_) return std::numeric_limits<float>::infinity();
+  const auto state_cost = [&](int n) { return *std::min_element(previous_.begin() + n * 3, previous_.begin() + n * 3 + 3); };
+  float best = kInactive;
+  for (int n = first_active_; n <= last_active_; ++n) best = std::min(best, state_cost(n));
+  const float cost = state_cost(node);
+  return cost < kInactive ? cost - best : std::numeric_limits<float>::infinity();
 }
 
 void ViterbiSearch::forget_before(int frame) {

@@ -61,6 +61,9 @@ class ViterbiSearch {
   // best path to any state of the last frame (not only final ones). Empty if every path has died.
   std::vector<int> best_partial_nodes(int first_frame) const;
 
+  // How much costlier than the best path to the last frame the best one ending in `node` there is (score units;
+  // 0 if it is the best, infinity if none survives): whether a live stream's alternative is still in the running.
+  float cost_behind_best(int node) const;
   // A live stream's search will never trace back before `frame`: drops what it kept for the frames before it
   // (in batches, so the cost is constant per frame), keeping memory bounded however long the stream runs.
   // best_path() and best_partial_nodes() then reach back only to frames from there on.
