@@ -8,7 +8,9 @@
 // (0.61-1.00 over a stream's first 3 s), white, pink and brown noise that sounds 1.00.
 // Other measures tried while choosing it told music from speech less well (the Japanese classes' score margin, pitch
 // strength) or not at all (posterior entropy, the loop's agreement with each frame's best phone), and none told English
-// from Japanese speech.
+// from Japanese speech; nor did the measures of rhythm, phonotactics and the two languages' models' fit looked for since
+// (bench/recognition_confidence.cpp, README "Without a transcript"), so speech in another language than --lang does
+// not warn.
 #include "audio/audio.h"
 #include "core/frame_posteriors.h"
 #include "core/timeline.h"
