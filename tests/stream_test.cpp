@@ -160,11 +160,11 @@ TEST(Stream, WeightsAreBoundedContinuousCloseAtBilabialsAndFollowOffline) {
     }
   }
   EXPECT_LT(roughness, 2 * offline_roughness) << roughness << " vs offline " << offline_roughness;
-  // The stream decides the first phones on little audio (its running cepstral mean has not settled), and may
-  // misplace an utterance's first word; later bilabials close.
+  // Every bilabial closes (6 of 6, and r 0.978, when this was written; a first word the stream misplaces is pinned by
+  // Stream.TheFirstWordStartsWhereTheVoiceDoesNotWithTheStream).
   EXPECT_GE(bilabials, 6u);
-  EXPECT_GE(double(closed), 0.8 * double(bilabials)) << closed << " of " << bilabials;
-  EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.7);
+  EXPECT_EQ(closed, bilabials);
+  EXPECT_GT(testing::correlation(streamed_height, offline_height), 0.9);
 }
 
 // A stream's first frames are scored before its running cepstral mean has settled, and there the path starting in
