@@ -6,5 +6,5 @@
 #   scripts/train_phone_confusion.sh           write data/recognition/en_confusion.tsv (rebuild vocalip to embed it)
 #   scripts/train_phone_confusion.sh --check   recount into a temporary file and cmp it with the committed table
 #
-# Builds the tool in $VOCALIP_BUILD_DIR (default: build/). Takes about five minutes, mostly recognition.
+# Builds the tool in $VOCALIP_BUILD_DIR (default: build/). Takes about a minute, mostly alignment.
 exec "$(dirname "$0")/grid_derived.sh" train_phone_confusion data/recognition/en_confusion.tsv "$@"

@@ -124,6 +124,10 @@ TEST(Cli, WithoutATranscriptThePhonesAreRecognisedFromTheVoice) {
   EXPECT_TRUE(weights.at("recognised").get<bool>());
   for (const auto& [target, values] : weights.at("weights").items())
     for (double w : values) ASSERT_TRUE(w >= 0 && w <= 1) << target;
+  // `align` gives the phones `animate` fits its weights on.
+  ASSERT_EQ(weights.at("phonemes").size(), phonemes.size());
+  for (size_t k = 0; k < phonemes.size(); ++k)
+    for (const char* field : {"start", "end", "phone"}) EXPECT_EQ(weights.at("phonemes")[k].at(field), phonemes[k].at(field)) << k;
 }
 
 TEST(Cli, WithoutATranscriptNoiseAndNearSilenceAreTheMouthAtRest) {

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "align/aligner.h"
-#include "align/phone_recognition.h"
+#include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "model/default_model.h"
@@ -193,7 +193,8 @@ TEST(ExpectedLipMotion, OnRealSpeechItIsCloserToTheTranscriptsLips) {
   for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::Training)) {
     if (id.speaker != "s31" || ++used > 8) continue;
     const TrainingUtterance u = load_grid_utterance(grid, id, &aligner);
-    const Timeline recognised = recognise_phones(load_audio(grid / id.speaker / "audio" / (id.id + ".flac")));
+    const Timeline recognised =  // as `vocalip align AUDIO` gives them, the phones the confusions are counted on
+        voice_only_phones(load_audio(grid / id.speaker / "audio" / (id.id + ".flac")), Language::English, false).timeline;
     const SynthesisResult t = synthesize(u.timeline, default_model()), e = synthesize(recognised, default_model()),
                           p = synthesize(recognised, default_model(), as_recognised);
     for (size_t k = 0; k < std::min({t.lip.samples.size(), e.lip.samples.size(), p.lip.samples.size()}); ++k) {

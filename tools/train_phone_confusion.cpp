@@ -1,6 +1,6 @@
 // Counts the phone recogniser's confusions on the GRID training split and writes data/recognition/en_confusion.tsv
 // (scripts/train_phone_confusion.sh runs this): each training utterance's audio is recognised without its text
-// (align/phone_recognition.h, as `vocalip animate AUDIO` does) and force-aligned with it (as the default model's
+// (align/voice_only_phones.h, as `vocalip align AUDIO` does) and force-aligned with it (as the default model's
 // training does); every recognised segment counts the aligned phone at its middle. Deterministic.
 //
 //   train_phone_confusion GRID_DIR OUTPUT
@@ -9,7 +9,7 @@
 #include <iostream>
 #include <string>
 
-#include "align/phone_recognition.h"
+#include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "training/grid_training.h"
@@ -25,10 +25,12 @@ int main(int argc, char** argv) {
     vocalip::AlignedGridCorpus corpus = vocalip::align_grid_corpus(grid, vocalip::GridSplit::Training);
     vocalip::PhoneConfusionCounts counts;
     size_t used = 0;
+    vocalip::PhonePosteriorScorer scorer;
     for (const vocalip::TrainingUtterance& u : corpus.utterances) {
       if (u.timeline.low_confidence) continue;
       const vocalip::Audio audio = vocalip::load_audio(grid / u.speaker / "audio" / (u.id + ".flac"));
-      vocalip::count_phone_confusion(vocalip::recognise_phones(audio), u.timeline, counts);
+      const vocalip::Timeline recognised = vocalip::voice_only_phones(audio, vocalip::Language::English, false, {}, &scorer).timeline;
+      vocalip::count_phone_confusion(recognised, u.timeline, counts);
       if (++used % 100 == 0) std::cerr << "recognised " << used << " utterances\n";
     }
     const std::string comment =

@@ -3,7 +3,10 @@
 // context-independent phones, each at least kPhoneLoopMinimumFrames long, with a cost for every phone entered. No
 // phone language model and no second acoustic pass: the posteriors scored once serve the lips and the segmentation
 // their blend weights are fitted on, for a tenth of the time of PocketSphinx's phone decoding (phone_recognition.h),
-// whose phones are better (its phone language model), and which `align` without a transcript and live streams use.
+// and its phones are better than that decoding's (bench/recognised_phones.py, against the forced alignment, per 10 ms
+// of speech: the aligned phone 48.3 % against 44.2 %, its lip group 58.6 / 56.0 %, p/b/m frames found 57.6 / 48.9 %
+// on GRID s3, s5, s31; on the Australian English of emuR 51.1 / 44.9 %, 66.9 / 63.5 %, 84.4 / 81.1 %): `align`
+// without a transcript gives them too (voice_only_phones.h).
 #include "core/frame_posteriors.h"
 #include "core/timeline.h"
 

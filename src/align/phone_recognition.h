@@ -1,8 +1,8 @@
 #pragma once
-// The English phone timeline of a recording without its transcript, as `vocalip align AUDIO` gives it: PocketSphinx's
-// phone recogniser (streaming_recogniser.h) run over the whole of it. ARPAbet phones: the lips need the vowels and
-// the consonant groups, not the words. Less accurate than forced alignment with the transcript: see README "Without
-// a transcript". (Lips from the voice alone take the phone posteriors instead: voice_only_phones.h.)
+// The English phone timeline of a recording without its transcript by PocketSphinx's phone recogniser
+// (streaming_recogniser.h) run over the whole of it: ARPAbet phones. The commands take the phones of a loop over the
+// phone posteriors instead (voice_only_phones.h: better phones, a tenth of the time); this decoding stays for the
+// benches' comparisons.
 #include "align/aligner.h"
 #include "audio/audio.h"
 #include "core/timeline.h"

@@ -3,7 +3,7 @@
 #include "align/japanese_phone_decoder.h"
 #include "align/phone_loop.h"
 #include "align/phone_posteriors.h"
-#include "align/phone_recognition.h"
+#include "align/phone_recognition.h"  // narrow_band
 #include "align/recognition_confidence.h"
 #include "core/error.h"
 
@@ -25,27 +25,22 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     if (progress) progress(1.0);
     return out;
   }
-  auto posteriors = [&] { return scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio); };
+  if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
+  FramePosteriors posteriors = scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
   bool unsure = false;
-  if (for_synthesis && language == Language::English) {
-    // The lips are regressed from the phone posteriors, and fitted on the phones of a loop over them.
-    out.posteriors = posteriors();
-    out.timeline = phone_loop_timeline(*out.posteriors, input.duration());
+  if (language == Language::English) {
+    // A loop over the posteriors; its phones are also the better phones for `align` (bench/recognised_phones.py: more
+    // frames of the aligned phone, of its lip group and of p/b/m than PocketSphinx's phone decoding gives).
+    out.timeline = phone_loop_timeline(posteriors, input.duration());
     unsure = sound_in_pauses(audio, out.timeline) > kUnsurePauseShare;
-  } else if (language == Language::Japanese) {
+    if (for_synthesis) out.posteriors = std::move(posteriors);  // the lips are regressed from them
+  } else {
     // Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); the lips come from the
     // phones, as with a transcript (the English lip regression does not tell Japanese vowels apart).
-    if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
-    const FramePosteriors scored = posteriors();
-    out.timeline = decode_japanese_phones(scored, input.duration());
-    unsure = recognition_unsure(audio, scored);  // the Japanese classes hear much of music as speech: the loop does not
-    if (progress) progress(1.0);
-  } else {
-    out.timeline = recognise_phones(audio, {}, progress);
-    // PocketSphinx's phones tell music from speech less well than the loop's (bench/run_recognition_confidence.sh),
-    // so the posteriors are scored and the loop run for the check.
-    unsure = !audio.samples.empty() && recognition_unsure(audio, posteriors());
+    out.timeline = decode_japanese_phones(posteriors, input.duration());
+    unsure = recognition_unsure(audio, posteriors);  // the Japanese classes hear much of music as speech: the loop does not
   }
+  if (progress) progress(1.0);
   if (narrow_band(audio)) out.warnings.push_back(kNarrowBandWarning);
   if (unsure) out.warnings.push_back(kUnsureRecognitionWarning);
   out.timeline.low_confidence = !out.warnings.empty();
