@@ -543,7 +543,6 @@ int main(int argc, char** argv) {
     std::map<const Timeline*, Timeline> recognised;
     std::map<const UnitModel*, PhoneConfusion> confusion_of;       // a fold's confusions, counted without its left-out speaker
     std::map<const UnitModel*, LipRegression> live_regression_of;  // likewise the live regression
-    bool same_confusion = false;
     SynthesisOptions as_recognised = ours;
     as_recognised.recognition_samples = 0;
     if (voice_only) {
@@ -553,7 +552,6 @@ int main(int argc, char** argv) {
             recognised_timeline(grid / u.speaker / "audio" / (u.id + ".flac"),
                                 cache.empty() ? cache : cache / ("recognised_" + u.speaker + "_" + u.id + ".json")));
       confusion_of[&model] = confusion_without(training, training_recognised, "");
-      same_confusion = confusion_of[&model] == default_phone_confusion();
       for (const auto& [speaker, fold_model] : fold_models)
         confusion_of[fold_model.get()] = confusion_without(training, training_recognised, speaker);
       for (const Set& set : sets) {
@@ -660,12 +658,10 @@ int main(int argc, char** argv) {
                          : "differs from the embedded default model (retrain it?)");
     if (voice_only)
       std::printf(
-          "voice only: recognised phones (align/phone_recognition.h); the lip regression on phone posteriors learnt on each "
-          "fold's training speakers (synth/lip_regression.h); expected lips under the recogniser's confusions, "
-          "counted on each fold's training speakers (all of them: %s data/recognition/en_confusion.tsv)\n",
-          same_confusion   ? "identical to the embedded"
-          : !cache.empty() ? "differs from the embedded: the cached timelines are rounded to microseconds or older"
-                           : "differs from the embedded; recount it with scripts/train_phone_confusion.sh");
+          "voice only: recognised phones (PocketSphinx's, align/phone_recognition.h, or a loop over the posteriors); the lip "
+          "regression on phone posteriors learnt on each fold's training speakers (synth/lip_regression.h); expected lips "
+          "under PocketSphinx's phones' confusions, counted on each fold's training speakers (the embedded "
+          "data/recognition/en_confusion.tsv is counted on the loop's phones, as `align` gives them)\n");
     std::printf(
         "traj = estimated lip motion (eq. 1); shown = sum K_n w_n of the weights (eq. 2); baselines have one curve; pooled rows "
         "z-score each speaker, then pool\n\n");
