@@ -126,7 +126,7 @@ TEST(LipRegression, ClearPeaksOfClosedBecomeBilabialsWhereTheTimelineHasNone) {
   bump(50, 0.9);   // in the vowel: a closure the recogniser missed
   bump(77, 0.9);   // on the recognised M: already one
   bump(100, 0.2);  // too faint
-  const Timeline out = with_regressed_closures(t, r, 0.3);
+  const Timeline out = with_closures(t, regressed_closures(t, r, 0.3));
   const std::vector<PhoneSegment> expected = {{0, 0.3, "sil", ""},   {0.3, 0.47, "AA", ""}, {0.47, 0.53, "M", ""},
                                               {0.53, 0.7, "AA", ""}, {0.7, 0.8, "M", ""},   {0.8, 1.2, "IY", ""},
                                               {1.2, 1.5, "sil", ""}};
@@ -136,7 +136,7 @@ TEST(LipRegression, ClearPeaksOfClosedBecomeBilabialsWhereTheTimelineHasNone) {
     EXPECT_NEAR(out.segments[i].start, expected[i].start, 1e-9) << i;
     EXPECT_NEAR(out.segments[i].end, expected[i].end, 1e-9) << i;
   }
-  EXPECT_EQ(with_regressed_closures(t, r, 2).segments, t.segments);
+  EXPECT_EQ(with_closures(t, regressed_closures(t, r, 2)).segments, t.segments);
 }
 
 // With the regressed height weighed in, a peak of "closed" where the regressed lips are open is no closure, and an
@@ -154,7 +154,7 @@ TEST(LipRegression, ClosuresWhereTheRegressedLipsAreOpenNeedMoreEvidence) {
   for (int i = 70; i < 120; ++i) r.lips.samples[size_t(i)].height = 0.05;  // near shut around the second
   auto closures = [&](double height_weight) {
     std::vector<double> at;
-    for (const PhoneSegment& s : with_regressed_closures(t, r, 0.3, height_weight).segments)
+    for (const PhoneSegment& s : with_closures(t, regressed_closures(t, r, 0.3, height_weight)).segments)
       if (s.phone == "M") at.push_back((s.start + s.end) / 2);
     return at;
   };
@@ -178,7 +178,7 @@ TEST(LipRegression, RegressedClosuresAcrossBoundariesAndAtTheEnd) {
   const std::vector<PhoneSegment> expected = {{0, 0.26, "sil", ""},  {0.26, 0.32, "M", ""}, {0.32, 0.57, "AA", ""},
                                               {0.57, 0.63, "M", ""}, {0.63, 0.7, "AA", ""}, {0.7, 0.96, "sil", ""},
                                               {0.96, 1.0, "M", ""}};
-  const Timeline out = with_regressed_closures(t, r, 0.3);
+  const Timeline out = with_closures(t, regressed_closures(t, r, 0.3));
   ASSERT_EQ(out.segments.size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(out.segments[i].phone, expected[i].phone) << i;

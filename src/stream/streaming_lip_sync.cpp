@@ -11,6 +11,7 @@
 #include "align/streaming_recogniser.h"
 #include "core/error.h"
 #include "phones/phone_set.h"
+#include "stream/kept_closures.h"
 
 namespace vocalip {
 namespace {
@@ -80,6 +81,7 @@ struct StreamingLipSync::Impl {
   const LivePhonePosteriors* posteriors = nullptr;
   std::unique_ptr<LivePhonePosteriors> own_posteriors;
   const LipRegression* regression = nullptr;
+  std::vector<double> kept_closures;  // no transcript, English: the closures kept (stream/kept_closures.h), s
 
   Impl(const UnitModel& m, const Transcript* transcript, const StreamOptions& o)
       : model(m), language(transcript ? transcript->language : o.recognised_language), options(o) {
@@ -170,7 +172,17 @@ struct StreamingLipSync::Impl {
     const double fps = options.synthesis.fps;
     size_t first_frame = 0;
     const double history = recognised ? options.live_recognition_history : options.history;
-    const Timeline timeline = window(std::max(0.0, frame_time(from) - history), end_of_audio, first_frame);
+    const double since = std::max(0.0, frame_time(from) - history);
+    Timeline timeline = window(since, end_of_audio, first_frame);
+    const double shift = frame_time(first_frame);
+    // Lips from the voice alone: the closures kept are bilabials of the window (the regression adds none near them).
+    const bool keeps_closures = recognised && posteriors;
+    if (keeps_closures) {
+      std::erase_if(kept_closures, [&](double c) { return c + kRegressedClosureSeconds / 2 < since; });
+      std::vector<double> in_window;
+      for (double c : kept_closures) in_window.push_back(c - shift);
+      if (!timeline.segments.empty()) timeline = with_closures(timeline, in_window);
+    }
     SynthesisOptions synthesis = options.synthesis;
     // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
     synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;
@@ -180,7 +192,6 @@ struct StreamingLipSync::Impl {
     if (posteriors) {
       int reach = 0;
       for (int tap : regression->taps) reach = std::max(reach, std::abs(tap));
-      const double shift = frame_time(first_frame);
       const long at_start = std::lround((shift - posteriors->first_frame_time()) / 0.01);
       window_posteriors = posteriors->since(size_t(std::max(0L, at_start - reach - regression->tap_frames)));
       window_posteriors.first_frame_time -= shift;
@@ -194,6 +205,10 @@ struct StreamingLipSync::Impl {
       SynthesisResult result = synthesize(timeline, model, synthesis);
       weights = std::move(result.weights.weights);
       lip = std::move(result.lip.samples);
+      if (keeps_closures) {
+        for (double& c : result.regressed_closures) c += shift;
+        keep_closures(kept_closures, result.regressed_closures, frame_time(from), frame_time(to - 1));
+      }
     }
     // The window's value at global frame k (a window without speech, or frames beyond its end: neutral).
     auto weight_at = [&](size_t n, size_t k) {

@@ -25,8 +25,10 @@
 // default_live_lip_regression()), whose taps reach ahead only to the newest posterior scored when the frame is
 // decided; the blend weights are fitted on the phones of a fixed-lag phone loop over the same posteriors
 // (align/live_phone_loop.h, committed as the aligner's), with a bilabial at each clear peak of the regression's
-// "closed". Each window holds live_recognition_history seconds before the frame. Japanese: the Japanese phone
-// classes decoded from the same live posteriors (align/streaming_japanese_decoder.h), synthesised as they are found.
+// "closed"; a closure that shapes the frames out is kept for the windows after (stream/kept_closures.h), so that a
+// closure found late still shuts the mouth. Each window holds live_recognition_history seconds before the frame.
+// Japanese: the Japanese phone classes decoded from the same live posteriors (align/streaming_japanese_decoder.h),
+// synthesised as they are found.
 //
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
 #include <cstdint>
@@ -64,7 +66,8 @@ struct StreamOptions {
   // height r trajectory / shown: seam 0.05 s and threshold 0.3 68.6-100 %, 0.656 / 0.621; 0.03 s and 0.25 68.8-100 %,
   // 0.658 / 0.616; 0.02 s and 0.2 75-100 %, 0.659 / 0.600, every speaker but s26 at least 92 %; with the evidence less
   // half the regressed height, SynthesisOptions::regressed_closure_height_weight: 0.1 75-100 %, 0.659 / 0.621, s31
-  // 85.7 %; 0.05 81.2-100 %, 0.659 / 0.622, every speaker but s26 at least 91.4 %).
+  // 85.7 %; 0.05 81.2-100 %, 0.659 / 0.622, every speaker but s26 at least 91.4 %; with the closures kept,
+  // stream/kept_closures.h: 91.4-100 %, 0.659 / 0.620).
   double live_seam_seconds = 0.02;
   double live_closure_threshold = 0.05;
   // Without a transcript, the s of phones before the frame that each window holds, instead of `history`: the

@@ -63,8 +63,8 @@ RegressedLips regress_lips(const FramePosteriors& posteriors, const LipRegressio
   return out;
 }
 
-Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed, double threshold,
-                                 double height_weight) {
+std::vector<double> regressed_closures(const Timeline& timeline, const RegressedLips& regressed, double threshold,
+                                       double height_weight) {
   std::vector<double> own;  // centres of the timeline's bilabials, in time order
   for (size_t i = 0; i < timeline.segments.size(); ++i)
     if (lip_group(timeline, i) == "bilabial") own.push_back((timeline.segments[i].start + timeline.segments[i].end) / 2);
@@ -72,26 +72,32 @@ Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& 
     auto b = std::upper_bound(own.begin(), own.end(), t - kRegressedClosureSpacingSeconds);
     return b != own.end() && *b < t + kRegressedClosureSpacingSeconds;
   };
-  // The closures to add, in time order and disjoint (they are further apart than they are long).
-  struct Closure {
-    double begin, end;
-  };
-  std::vector<Closure> added;
   std::vector<double> closed = regressed.closed;
   for (size_t i = 0; i < closed.size(); ++i) closed[i] -= height_weight * regressed.lips.samples[i].height;
   const long reach = std::lround(kRegressedClosureSpacingSeconds / 2 * regressed.lips.sample_rate);
-  const double first = timeline.segments.front().start, last = timeline.segments.back().end;
-  double previous = -1e300;  // the centre of the last one added
+  std::vector<double> added;
   for (long i = 0; i < long(closed.size()); ++i) {
     if (closed[size_t(i)] < threshold) continue;
     bool peak = true;
     for (long j = std::max(0L, i - reach); peak && j <= std::min(long(closed.size()) - 1, i + reach); ++j)
       peak = closed[size_t(j)] < closed[size_t(i)] || (closed[size_t(j)] == closed[size_t(i)] && j >= i);
     const double t = regressed.lips.time(size_t(i));
-    if (!peak || t - previous < kRegressedClosureSpacingSeconds || near_own(t)) continue;
-    added.push_back({std::max(first, t - kRegressedClosureSeconds / 2), std::min(last, t + kRegressedClosureSeconds / 2)});
-    previous = t;
+    if (!peak || (!added.empty() && t - added.back() < kRegressedClosureSpacingSeconds) || near_own(t)) continue;
+    added.push_back(t);
   }
+  return added;
+}
+
+Timeline with_closures(const Timeline& timeline, const std::vector<double>& centres) {
+  // The closures' spans, in time order and disjoint (they are further apart than they are long).
+  struct Closure {
+    double begin, end;
+  };
+  const double first = timeline.segments.front().start, last = timeline.segments.back().end;
+  std::vector<Closure> added;
+  for (double t : centres)
+    if (t + kRegressedClosureSeconds / 2 > first && t - kRegressedClosureSeconds / 2 < last)
+      added.push_back({std::max(first, t - kRegressedClosureSeconds / 2), std::min(last, t + kRegressedClosureSeconds / 2)});
   // One pass: each segment cut around the closures that overlap it.
   Timeline out = timeline;
   out.segments.clear();

@@ -57,13 +57,16 @@ inline constexpr double kRegressedClosureHeightWeight = 0.5;
 inline constexpr double kRegressedClosureSpacingSeconds = 0.1;
 inline constexpr double kRegressedClosureSeconds = 0.06;
 
-// The timeline with a bilabial ("M", cut out of the segments it overlaps) centred on every peak of regressed.closed
-// above threshold that is no closer than kRegressedClosureSpacingSeconds to a bilabial of the timeline already.
-// Each sample's evidence of a closure is its "closed" less height_weight times its regressed height (the lips the
-// regression opens are not shut).
-Timeline with_regressed_closures(const Timeline& timeline, const RegressedLips& regressed,
-                                 double threshold = kRegressedClosureThreshold,
-                                 double height_weight = kRegressedClosureHeightWeight);
+// The centres of the closures, in time order: every peak of regressed.closed above threshold that is no closer than
+// kRegressedClosureSpacingSeconds to a bilabial of the timeline or to the closure before it. Each sample's evidence of a
+// closure is its "closed" less height_weight times its regressed height (the lips the regression opens are not shut).
+std::vector<double> regressed_closures(const Timeline& timeline, const RegressedLips& regressed,
+                                       double threshold = kRegressedClosureThreshold,
+                                       double height_weight = kRegressedClosureHeightWeight);
+
+// The timeline with a bilabial ("M", kRegressedClosureSeconds long within the timeline, cut out of the segments it
+// overlaps) centred on each of `centres` (in time order, further apart than kRegressedClosureSeconds).
+Timeline with_closures(const Timeline& timeline, const std::vector<double>& centres);
 
 // The file format (data/recognition/en_lip_regression.tsv): rows "classes NAME...", "taps OFFSET...",
 // "tap_frames N", "width BIAS COEFFICIENT...", "height ...", "closed ..."; '#' comments. Throws Error naming source and line.

@@ -101,8 +101,9 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
   const double duration = timeline.segments.back().end;
   if (regressed) {
     RegressedLips regressed_lips = mixed_with_regression(result.motion.trajectory, options, options.regression_weight, duration);
-    blend_timeline = with_regressed_closures(timeline, regressed_lips, options.regressed_closure_threshold,
-                                             options.regressed_closure_height_weight);
+    result.regressed_closures = regressed_closures(timeline, regressed_lips, options.regressed_closure_threshold,
+                                                   options.regressed_closure_height_weight);
+    blend_timeline = with_closures(timeline, result.regressed_closures);
     result.motion.trajectory = std::move(regressed_lips.lips);
   } else if (options.posteriors && options.transcript_regression_weight > 0 && timeline.language == Language::English) {
     result.motion.trajectory =

@@ -63,6 +63,8 @@ struct SynthesisResult {
   WeightTrack weights;               // eq. 2, frame k at k / fps, from 0 to the end of the timeline
   LipTrajectory lip;                 // the estimated trajectory at the same frames
   LipTrajectory reproduction;        // sum_n K_n w_n at the same frames: the lips the weights show
+  // Lips regressed from the voice alone: the centres of the closures the regression added for the blend fit (s).
+  std::vector<double> regressed_closures;
 };
 
 // Throws Error for an fps out of range, invalid extra targets, and everything estimate_lip_motion rejects.
