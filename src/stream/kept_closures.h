@@ -11,8 +11,9 @@
 namespace vocalip {
 
 // How much of a closure found after its first frames are out lies from the first frame decided now on (GRID
-// validation, bench/synthesis_accuracy --only-live: with no move, s26 87.5 %; moved whole, kRegressedClosureSeconds,
-// 93.8 % but pooled shown height r -0.01).
+// validation, bench/synthesis_accuracy --only-live: a rig's mouth shut at s26's p/b/m 93.8 %; not moved, 87.5 %; moved
+// whole, kRegressedClosureSeconds, 93.8 %, but shown height r on s1 / s26 / s31 0.609 / 0.280 / 0.717 against 0.613 /
+// 0.285 / 0.723).
 inline constexpr double kLateClosureSeconds = 0.04;
 
 // Adds to `kept` (centres in s, in time order) the closures of `found` (centres, in time order) that shape the frames
