@@ -10,8 +10,8 @@
 //
 //   stream_accuracy [--grid DIR] [--librivox DIR] [--lookahead S ...] [--only TEXT]
 //
-// --only TEXT runs the rows whose name contains TEXT ("LibriVox", "no text", "s31", "PocketSphinx"). Without text, the
-// stream's phone loop, and the rows with PocketSphinx's phones instead (the lips regressed alike).
+// --only TEXT runs the rows whose name contains TEXT ("LibriVox", "no text", "s31"). Without text: the stream's phone
+// loop, the lips regressed from the live posteriors.
 //
 // Sets: GRID s1 held-out sentences (training/grid_corpus.h validation split), speakers s26 and s31 (streamed
 // against offline, so whether a speaker trained the model matters little here),
@@ -83,8 +83,7 @@ std::vector<double> phone_starts(const Timeline& timeline) {
   return starts;
 }
 
-void measure(const Input& input, double lookahead, bool with_text, StreamOptions::LivePhones phones, Aligner& aligner,
-             Totals& totals) {
+void measure(const Input& input, double lookahead, bool with_text, Aligner& aligner, Totals& totals) {
   const UnitModel& model = default_model();
   const Timeline offline_timeline = aligner.align(input.audio, input.transcript);
   const SynthesisResult offline = synthesize(offline_timeline, model);
@@ -94,7 +93,6 @@ void measure(const Input& input, double lookahead, bool with_text, StreamOptions
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
   StreamOptions options;
   options.lookahead = lookahead;
-  options.live_phones = phones;
   const auto started = std::chrono::steady_clock::now();
   StreamingLipSync sync = with_text ? StreamingLipSync(model, input.transcript, options) : StreamingLipSync(model, options);
   totals.processing_seconds -=
@@ -224,23 +222,18 @@ int main(int argc, char** argv) {
         "lip height r | phone starts within 20 / 50 ms | real-time factor | ms per 100 ms piece (mean / max) |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     Aligner aligner;
-    // Without text: the stream's phone loop, and PocketSphinx's phones instead (StreamOptions::live_phones).
-    using LivePhones = StreamOptions::LivePhones;
-    const std::vector<std::pair<std::string, LivePhones>> variants = {
-        {"", LivePhones::Loop},
-        {", no text (voice only)", LivePhones::Loop},
-        {", no text (voice only, PocketSphinx's phones)", LivePhones::Recogniser}};
+    const std::vector<std::string> variants = {"", ", no text (voice only)"};
     for (size_t v = 0; v < variants.size(); ++v)
       for (double lookahead : lookaheads)
         for (const Set& set : sets) {
-          const std::string name = set.name + variants[v].first;
+          const std::string name = set.name + variants[v];
           if (name.find(only) == std::string::npos) continue;
           if (set.inputs.empty()) {
             std::printf("| %s | (no data) |\n", name.c_str());
             continue;
           }
           Totals totals;
-          for (const Input& input : set.inputs) measure(input, lookahead, v == 0, variants[v].second, aligner, totals);
+          for (const Input& input : set.inputs) measure(input, lookahead, v == 0, aligner, totals);
           print_row(name, lookahead, totals);
         }
   } catch (const Error& e) {

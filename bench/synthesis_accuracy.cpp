@@ -9,7 +9,7 @@
 // posteriors (as `vocalip animate AUDIO`; each fold's regression learnt without its left-out speaker), by the expected
 // lips under the recogniser's confusions (the method before), the mean of the two, the phones as recognised, and live
 // (`vocalip stream` without text: the live regression on the live posteriors, the weights on the phones of the live
-// phone loop or of PocketSphinx's recogniser; --no-live leaves it out; --only-live leaves out every other row but
+// phone loop; --no-live leaves it out; --only-live leaves out every other row but
 // "this method", for choosing the live path's parameters).
 //
 // Validation holds whole speakers out (training/grid_corpus.h): each speaker but s1 is left out in turn and validated
@@ -139,7 +139,7 @@ std::string fixed(double v, int digits) {
 // training (speaker_balance, max_instances_per_key) or adaptation (target_prior_peaks, base_instances_kept).
 // The lip regression's choices (--set regression_ridge, posterior_scale, regression_reach, regression_step,
 // regression_weight: the share of the regressed lips in the mixed row), and the live path's (live_ahead, live_ridge,
-// live_history, live_seam, live_closure_threshold; live_recogniser_row=0 leaves out the row on PocketSphinx's phones).
+// live_history, live_seam, live_closure_threshold).
 struct RegressionChoice {
   double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost,
          transcript_weight = kTranscriptRegressionWeight;
@@ -151,7 +151,6 @@ struct RegressionChoice {
   int live_ahead = kLiveRegressionAheadFrames;
   double live_ridge = kRegressionRidge, live_history = StreamOptions{}.live_recognition_history;
   double live_seam = StreamOptions{}.live_seam_seconds, live_closure_threshold = StreamOptions{}.live_closure_threshold;
-  bool live_recogniser_row = true;  // also the live row on PocketSphinx's phones (live_recogniser_row=0: not)
 };
 
 // The aligned phones as "posteriors" at the posteriors' frame times: 1 for the phone the frame lies in (--set
@@ -270,8 +269,6 @@ void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOption
     regression.live_seam = value;
   else if (name == "live_closure_threshold")
     regression.live_closure_threshold = value;
-  else if (name == "live_recogniser_row")
-    regression.live_recogniser_row = value != 0;
   else if (name == "target_prior_peaks")
     adaptation.target_prior_peaks = value;
   else if (name == "base_instances_kept")
@@ -607,16 +604,13 @@ int main(int argc, char** argv) {
                  }},
           Method{"voice only, offline (phones as recognised)",
                  [&](const Timeline& t, const UnitModel& m) { return from_synthesis(recognised.at(&t), m, as_recognised); }}};
-      auto live_stream = [&](StreamOptions::LivePhones phones) {
-        return [&, phones](const Timeline& t, const UnitModel& m) {
-          StreamOptions stream;
-          stream.live_regression = &live_regression_of.at(&m);
-          stream.live_phones = phones;
-          stream.live_recognition_history = regression_choice.live_history;
-          stream.live_seam_seconds = regression_choice.live_seam;
-          stream.live_closure_threshold = regression_choice.live_closure_threshold;
-          return from_live_stream(audio_of.at(&t), m, ours, 0.15, stream);
-        };
+      auto live_stream = [&](const Timeline& t, const UnitModel& m) {
+        StreamOptions stream;
+        stream.live_regression = &live_regression_of.at(&m);
+        stream.live_recognition_history = regression_choice.live_history;
+        stream.live_seam_seconds = regression_choice.live_seam;
+        stream.live_closure_threshold = regression_choice.live_closure_threshold;
+        return from_live_stream(audio_of.at(&t), m, ours, 0.15, stream);
       };
       // `vocalip stream` with the transcript: the units and the live regression's share (weight 0: the units alone).
       auto live_with_transcript = [&](double weight) {
@@ -633,11 +627,7 @@ int main(int argc, char** argv) {
         voice.push_back(Method{"with the transcript, live (150 ms look-ahead; units and live regression: stream)",
                                live_with_transcript(regression_choice.transcript_weight)});
         voice.push_back(Method{"with the transcript, live (150 ms look-ahead; units alone: stream before)", live_with_transcript(0)});
-        voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, phone loop: stream)",
-                               live_stream(StreamOptions::LivePhones::Loop)});
-        if (regression_choice.live_recogniser_row)
-          voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, PocketSphinx's phones)",
-                                 live_stream(StreamOptions::LivePhones::Recogniser)});
+        voice.push_back(Method{"voice only, live (150 ms look-ahead; live regression, phone loop: stream)", live_stream});
       }
       methods.insert(methods.begin() + 1, voice.begin(), voice.end());
       if (only_live)

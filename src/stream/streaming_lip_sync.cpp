@@ -8,7 +8,6 @@
 #include "align/live_phone_posteriors.h"
 #include "align/streaming_aligner.h"
 #include "align/streaming_japanese_decoder.h"
-#include "align/streaming_recogniser.h"
 #include "core/error.h"
 #include "phones/phone_set.h"
 #include "stream/kept_closures.h"
@@ -103,16 +102,9 @@ struct StreamingLipSync::Impl {
       regression = live_regression;
       if (regression->classes.empty()) throw Error("this build has no live lip regression for lips from the voice alone");
       // The posteriors a window reads reach back its history and the regression's taps (a second is ample).
-      const double keep = options.live_recognition_history + 1;
-      if (options.live_phones == StreamOptions::LivePhones::Loop) {
-        auto loop = std::make_unique<LivePhoneLoop>(options.aligner, keep);
-        posteriors = &loop->posteriors();
-        phone_source = std::move(loop);
-      } else {
-        phone_source = std::make_unique<StreamingRecogniser>(options.aligner);
-        own_posteriors = std::make_unique<LivePhonePosteriors>(options.aligner);
-        posteriors = own_posteriors.get();
-      }
+      auto loop = std::make_unique<LivePhoneLoop>(options.aligner, options.live_recognition_history + 1);
+      posteriors = &loop->posteriors();
+      phone_source = std::move(loop);
     }
     for (const BlendTarget& t : vowel_blend_targets(model)) targets.push_back(t.name);
     for (const BlendTarget& t : options.synthesis.extra_targets) targets.push_back(t.name);

@@ -56,9 +56,6 @@ struct StreamOptions {
   // English: the live lip regression (null: default_live_lip_regression()), for the lips from the voice alone and
   // for the share of them mixed in with a transcript.
   const LipRegression* live_regression = nullptr;
-  // Without a transcript, English: the phones the blend weights are fitted on. The phone loop over the live
-  // posteriors, or PocketSphinx's phone recognition (measured against each other in the README's "Streaming").
-  enum class LivePhones { Loop, Recogniser } live_phones = LivePhones::Loop;
   // Without a transcript, English: the seam time and the regressed closures' threshold (SynthesisOptions::
   // regressed_closure_threshold) instead of seam_seconds and synthesis's. A closure is often found only a window or
   // two before its frame (the regression sees 90 ms ahead), and a slow seam then keeps the mouth from shutting (GRID
