@@ -46,7 +46,39 @@ const std::vector<ClassRow>& class_rows() {
   return rows;
 }
 
+// English phone -> the Japanese phones it is heard as (two for a diphthong: its halves).
+const std::map<std::string, std::vector<std::string>>& english_to_japanese() {
+  static const std::map<std::string, std::vector<std::string>> table = {
+      {"AA", {"a"}},    {"AE", {"a"}},      {"AH", {"a"}}, {"AO", {"o"}}, {"AW", {"a", "u"}}, {"AY", {"a", "i"}},
+      {"EH", {"e"}},    {"EY", {"e", "i"}}, {"IH", {"i"}}, {"IY", {"i"}}, {"OW", {"o", "u"}}, {"OY", {"o", "i"}},
+      {"UH", {"u"}},    {"UW", {"u"}},      {"B", {"b"}},  {"P", {"p"}},  {"M", {"m"}},       {"F", {"f"}},
+      {"V", {"f"}},     {"W", {"w"}},       {"S", {"s"}},  {"Z", {"z"}},  {"SH", {"sh"}},     {"ZH", {"j"}},
+      {"CH", {"ch"}},   {"JH", {"j"}},      {"T", {"t"}},  {"D", {"d"}},  {"N", {"n"}},       {"NG", {"N"}},
+      {"L", {"r"}},     {"R", {"r"}},       {"Y", {"y"}},  {"K", {"k"}},  {"G", {"g"}},       {"HH", {"h"}},
+      {"sil", {"sil"}},
+  };
+  return table;
+}
+
 }  // namespace
+
+Timeline english_as_japanese(const Timeline& english) {
+  Timeline out = english;
+  out.language = Language::Japanese;
+  out.segments.clear();
+  for (const PhoneSegment& s : english.segments) {
+    auto it = english_to_japanese().find(s.phone);
+    if (it == english_to_japanese().end()) {
+      out.segments.push_back(s);
+      continue;
+    }
+    const double step = (s.end - s.start) / double(it->second.size());
+    for (size_t i = 0; i < it->second.size(); ++i)
+      out.segments.push_back({s.start + step * double(i), i + 1 == it->second.size() ? s.end : s.start + step * double(i + 1),
+                              it->second[i], s.word});
+  }
+  return out;
+}
 
 std::string japanese_phone_class(const std::string& phone) {
   for (const ClassRow& row : class_rows())
@@ -85,7 +117,7 @@ JapaneseClassSums::JapaneseClassSums(JapanesePhoneClasses layout) : layout_(std:
   counts_.assign(k, 0), sums_.assign(k * d, 0), scatter_.assign(d * d, 0), transitions_.assign(k * k, 0);
 }
 
-void JapaneseClassSums::add(const FramePosteriors& posteriors, const Timeline& labels) {
+void JapaneseClassSums::add(const FramePosteriors& posteriors, const Timeline& labels, double weight, bool phonotactics) {
   const size_t k = layout_.names.size(), width = layout_.features(), d = width - 1;
   const std::vector<double> x = japanese_class_features(posteriors, layout_);
   const std::vector<int> label = japanese_frame_classes(posteriors, labels, layout_);
@@ -94,13 +126,14 @@ void JapaneseClassSums::add(const FramePosteriors& posteriors, const Timeline& l
     if (label[f] < 0) continue;
     const double* row = &x[f * width + 1];
     kept.insert(kept.end(), row, row + d);
-    counts_[size_t(label[f])] += 1;
-    for (size_t j = 0; j < d; ++j) sums_[size_t(label[f]) * d + j] += row[j];
+    counts_[size_t(label[f])] += weight;
+    for (size_t j = 0; j < d; ++j) sums_[size_t(label[f]) * d + j] += weight * row[j];
   }
   const long n = long(kept.size() / d);
-  total_ += double(n);
+  total_ += weight * double(n);
   Eigen::Map<const Eigen::MatrixXd> rows(kept.data(), long(d), n);  // one frame per column
-  Eigen::Map<Eigen::MatrixXd>(scatter_.data(), long(d), long(d)).noalias() += rows * rows.transpose();
+  Eigen::Map<Eigen::MatrixXd>(scatter_.data(), long(d), long(d)).noalias() += weight * (rows * rows.transpose());
+  if (!phonotactics) return;
   // Transitions between the classes of the label sequence (a class repeated, as a long vowel's two vowels, is one).
   int previous = -1;
   for (const PhoneSegment& s : labels.segments) {
@@ -112,16 +145,37 @@ void JapaneseClassSums::add(const FramePosteriors& posteriors, const Timeline& l
   }
 }
 
-JapanesePhoneClasses JapaneseClassSums::solve(double ridge) const {
+std::vector<double> JapaneseClassSums::class_means() const {
   const size_t k = layout_.names.size(), d = layout_.features() - 1;
-  Eigen::MatrixXd within = Eigen::Map<const Eigen::MatrixXd>(scatter_.data(), long(d), long(d));
-  Eigen::MatrixXd means = Eigen::MatrixXd::Zero(long(d), long(k));
-  for (size_t c = 0; c < k; ++c) {
+  std::vector<double> out(d * k, 0);
+  for (size_t c = 0; c < k; ++c)
+    for (size_t j = 0; j < d && counts_[c] > 0; ++j) out[c * d + j] = sums_[c * d + j] / counts_[c];
+  return out;
+}
+
+std::vector<double> JapaneseClassSums::within_scatter() const {
+  const long d = long(layout_.features() - 1), k = long(layout_.names.size());
+  std::vector<double> out = scatter_, mean = class_means();
+  Eigen::Map<Eigen::MatrixXd> within(out.data(), d, d);
+  const Eigen::Map<const Eigen::MatrixXd> means(mean.data(), d, k);
+  for (long c = 0; c < k; ++c) within.noalias() -= counts_[size_t(c)] * means.col(c) * means.col(c).transpose();
+  return out;
+}
+
+JapanesePhoneClasses JapaneseClassSums::solve(double ridge, const JapaneseClassSums* spread) const {
+  const size_t k = layout_.names.size(), d = layout_.features() - 1;
+  for (size_t c = 0; c < k; ++c)
     if (counts_[c] == 0) throw Error("no frame of Japanese phone class '" + layout_.names[c] + "' to learn from");
-    for (size_t j = 0; j < d; ++j) means(long(j), long(c)) = sums_[c * d + j] / counts_[c];
-    within.noalias() -= counts_[c] * means.col(long(c)) * means.col(long(c)).transpose();
+  const std::vector<double> mean = class_means();
+  const Eigen::Map<const Eigen::MatrixXd> means(mean.data(), long(d), long(k));
+  std::vector<double> scatter = within_scatter();
+  Eigen::Map<Eigen::MatrixXd> within(scatter.data(), long(d), long(d));
+  double total = total_;
+  if (spread) {
+    within += Eigen::Map<const Eigen::MatrixXd>(spread->within_scatter().data(), long(d), long(d));
+    total += spread->total_;
   }
-  within /= total_;
+  within /= total;
   within.diagonal().array() += ridge * within.diagonal().mean();
   const Eigen::LDLT<Eigen::MatrixXd> solver(within);
   const Eigen::MatrixXd w = solver.solve(means);  // Sigma^-1 mu_c per column
