@@ -1,8 +1,12 @@
 // Japanese lip sync from the voice alone against the same with the transcript (issue 12): one table, one run.
 //
-//   japanese_voice_only [--ja-speech DIR] [--classes FILE] [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]
+//   japanese_voice_only [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR]
+//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]
 //
 // --classes and --decoder try another class table or decoder parameters; --classes-only skips the other methods.
+// --classes-by-folder DIR: each utterance's classes from DIR/FOLDER.tsv, FOLDER the ja-speech folder it is in (the
+// embedded table has learnt from ja-speech: a fair figure takes each folder's from a table that left that folder out,
+// `train_ja_phone_classes ... --leave-out FOLDER`; the live stream reads only the embedded table).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -190,6 +194,7 @@ std::vector<std::filesystem::path> utterances(const std::filesystem::path& dir) 
 struct Settings {
   std::filesystem::path dir = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "ja-speech";
   std::optional<JapanesePhoneClasses> classes;
+  std::filesystem::path classes_by_folder;
   JapaneseDecoderOptions decoder;
   bool classes_only = false;
 };
@@ -222,7 +227,13 @@ int run(const Settings& settings) {
       scores[2] = score(aligned, reference, live(audio, model, live_cost));
     }
     const std::clock_t classes_start = std::clock();
-    const Timeline decoded = decode_japanese_phones(scorer.score(audio), audio.duration(), classes, settings.decoder);
+    std::optional<JapanesePhoneClasses> own;
+    if (!settings.classes_by_folder.empty()) {
+      const std::filesystem::path path = settings.classes_by_folder / (file.parent_path().filename().string() + ".tsv");
+      own = parse_japanese_phone_classes(limits::read_limited_file(path, 64 << 20, "class table"), path.string());
+    }
+    const Timeline decoded =
+        decode_japanese_phones(scorer.score(audio), audio.duration(), own ? *own : classes, settings.decoder);
     classes_seconds += double(std::clock() - classes_start) / CLOCKS_PER_SEC;
     audio_seconds += audio.duration();
     scores[1] = score(aligned, reference, offline(decoded, model));
@@ -249,6 +260,8 @@ int main(int argc, char** argv) {
       } else if (std::strcmp(argv[i], "--classes") == 0 && i + 1 < argc) {
         const std::string path = argv[++i];
         settings.classes = parse_japanese_phone_classes(limits::read_limited_file(path, 64 << 20, "class table"), path);
+      } else if (std::strcmp(argv[i], "--classes-by-folder") == 0 && i + 1 < argc) {
+        settings.classes_by_folder = argv[++i];
       } else if (std::strcmp(argv[i], "--decoder") == 0 && i + 1 < argc) {
         JapaneseDecoderOptions& d = settings.decoder;
         if (std::sscanf(argv[++i], "%lf,%lf,%lf,%d,%lf", &d.score_scale, &d.language_weight, &d.entry_cost, &d.minimum_frames,
@@ -257,10 +270,10 @@ int main(int argc, char** argv) {
       } else if (std::strcmp(argv[i], "--classes-only") == 0) {
         settings.classes_only = true;
       } else {
-        std::fprintf(
-            stderr,
-            "usage: %s [--ja-speech DIR] [--classes FILE] [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]\n",
-            argv[0]);
+        std::fprintf(stderr,
+                     "usage: %s [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR] [--decoder "
+                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]\n",
+                     argv[0]);
         return 2;
       }
     }

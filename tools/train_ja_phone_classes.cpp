@@ -4,16 +4,22 @@
 // speaker, NIT ATR503 M001); the speech is scored into English phone posteriors as `vocalip animate` does, and each
 // 10 ms frame, labelled with Open JTalk's own phone timing, trains the classes (training/japanese_class_training.h).
 // The speech is made in a temporary folder and deleted. Every tenth spoken sentence is held out of training.
+// With --grid, real voices join the covariance within the classes (not the class means, not the phonotactics): GRID's
+// English speakers, forced-aligned, each English phone read as the Japanese phone it is heard as (english_as_japanese).
 // Deterministic: the same sentences give the same bytes.
 //
 //   train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N --step N --floor X --ridge X]
+//                          [--grid DIR [--grid-weight W] [--grid-cache DIR]] [--real DIR [--real-weight W] [--leave-out NAME]]
 //
 // --every N: speak every Nth sentence only. --cache DIR: keep each sentence's posteriors and labels there and read
 // them back next time (for trying parameters). --evaluate: decode the held-out sentences with a grid of decoder
 // parameters and print how often the class and the vowel agree with the labels. --reach, --step, --floor, --ridge: another
-// window, floor or covariance ridge (training/japanese_class_training.h), to try.
+// window, floor or covariance ridge (training/japanese_class_training.h), to try. --grid DIR: every utterance of the
+// GRID folder (../shared/data/grid; never grid-eval), each frame weighing W (default kJapaneseClassGridWeight) against
+// a synthetic one; --grid-cache DIR keeps their posteriors and aligned labels as --cache does.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstring>
@@ -29,7 +35,11 @@
 #include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "core/error.h"
+#include "core/input_limits.h"
+#include "core/tsv.h"
+#include "text/japanese.h"
 #include "timing/open_jtalk.h"
+#include "training/grid_corpus.h"
 #include "training/japanese_class_training.h"
 
 namespace {
@@ -111,6 +121,74 @@ Spoken speak(const Sentence& sentence, size_t index, PhonePosteriorScorer& score
   return s;
 }
 
+// One GRID utterance's posteriors and forced-aligned English phones, as Japanese phones (english_as_japanese).
+Spoken grid_spoken(const std::filesystem::path& grid, const GridUtteranceId& u, PhonePosteriorScorer& scorer, Aligner& aligner) {
+  try {
+    const Audio audio = load_audio(grid / u.speaker / "audio" / (u.id + ".flac"));
+    return {scorer.score(audio), english_as_japanese(aligner.align(audio, grid_transcript(u.transcript)))};
+  } catch (const Error& e) {
+    throw Error("GRID " + u.speaker + "/" + u.id + ": " + e.what());
+  }
+}
+
+// Every GRID utterance (its training and validation sentences; grid-eval is never read), each frame weighing weight.
+JapaneseClassSums grid_sums(const std::filesystem::path& grid, double weight, const std::filesystem::path& cache,
+                            PhonePosteriorScorer& scorer, const JapanesePhoneClasses& layout, size_t& utterances) {
+  JapaneseClassSums sums(layout);
+  std::optional<Aligner> aligner;
+  std::vector<GridUtteranceId> ids = grid_utterances(grid, GridSplit::Training);
+  for (GridUtteranceId& u : grid_utterances(grid, GridSplit::ValidationSentences)) ids.push_back(std::move(u));
+  utterances = ids.size();
+  for (const GridUtteranceId& u : ids) {
+    const std::filesystem::path cached = cache.empty() ? "" : cache / ("grid_" + u.speaker + "_" + u.id + ".txt");
+    Spoken s;
+    if (!cached.empty() && std::filesystem::exists(cached)) {
+      s = load(cached);
+    } else {
+      if (!aligner) aligner.emplace();
+      s = grid_spoken(grid, u, scorer, *aligner);
+      if (!cached.empty()) save(s, cached);
+    }
+    sums.add(s.posteriors, s.labels, weight, false);
+  }
+  return sums;
+}
+
+// The real Japanese utterances under dir (each .flac with its transcript .txt beside it; a folder named leave_out
+// skipped), sorted, forced-aligned, each frame weighing weight in the class means and the covariance.
+size_t add_real(const std::filesystem::path& dir, const std::string& leave_out, double weight, PhonePosteriorScorer& scorer,
+                JapaneseClassSums& sums) {
+  if (!std::filesystem::is_directory(dir)) throw Error("--real " + dir.string() + ": not a folder");
+  std::vector<std::filesystem::path> files;
+  size_t left_out = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::filesystem::path& p = entry.path();
+    if (p.extension() != ".flac" || !std::filesystem::exists(std::filesystem::path(p).replace_extension(".txt"))) continue;
+    if (p.parent_path().filename() == leave_out)
+      ++left_out;
+    else
+      files.push_back(p);
+  }
+  // A misspelt folder would silently measure on utterances the table learnt from.
+  if (!leave_out.empty() && left_out == 0)
+    throw Error("--leave-out " + leave_out + ": no utterance of that folder in " + dir.string());
+  if (files.empty()) throw Error("--real " + dir.string() + ": no .flac with its .txt to learn from");
+  std::sort(files.begin(), files.end());
+  JapaneseFrontEnd front_end;
+  Aligner aligner;
+  for (const std::filesystem::path& file : files) {
+    try {
+      const Audio audio = load_audio(file);
+      const std::string text =
+          limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
+      sums.add(scorer.score(audio), aligner.align(audio, front_end.read(text)), weight, false);
+    } catch (const Error& e) {
+      throw Error(file.string() + ": " + e.what());
+    }
+  }
+  return files.size();
+}
+
 bool is_vowel(const std::string& name) { return name.size() == 1 && std::strchr("aiueoIU", name[0]); }
 char vowel_of(const std::string& name) { return char(std::tolower(name[0])); }
 
@@ -152,12 +230,16 @@ void evaluate(const std::vector<Spoken>& held_out, const JapanesePhoneClasses& m
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::cerr << "usage: train_ja_phone_classes KATAKANA_TSV OUTPUT [--every N] [--cache DIR] [--evaluate] [--reach N] [--step "
-                 "N] [--floor X] [--ridge X]\n";
+                 "N] [--floor X] [--ridge X] [--grid DIR [--grid-weight W] [--grid-cache DIR]] [--real DIR [--real-weight W] "
+                 "[--leave-out NAME]]\n";
     return 2;
   }
   try {
     size_t every = 1;
-    std::filesystem::path cache;
+    std::filesystem::path cache, grid, grid_cache;
+    double grid_weight = kJapaneseClassGridWeight, real_weight = kJapaneseClassRealWeight;
+    std::filesystem::path real;
+    std::string leave_out;
     bool evaluating = false;
     int reach = kJapaneseClassReachFrames, step = kJapaneseClassStepFrames;
     double floor = kJapaneseClassFloor, ridge = kJapaneseClassRidge;
@@ -166,6 +248,18 @@ int main(int argc, char** argv) {
         every = size_t(std::max(1, std::atoi(argv[++i])));
       else if (std::strcmp(argv[i], "--cache") == 0 && i + 1 < argc)
         cache = argv[++i];
+      else if (std::strcmp(argv[i], "--grid") == 0 && i + 1 < argc)
+        grid = argv[++i];
+      else if (std::strcmp(argv[i], "--grid-weight") == 0 && i + 1 < argc)
+        grid_weight = std::atof(argv[++i]);  // 0 or less: refused below
+      else if (std::strcmp(argv[i], "--real") == 0 && i + 1 < argc)
+        real = argv[++i];
+      else if (std::strcmp(argv[i], "--real-weight") == 0 && i + 1 < argc)
+        real_weight = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--leave-out") == 0 && i + 1 < argc)
+        leave_out = argv[++i];
+      else if (std::strcmp(argv[i], "--grid-cache") == 0 && i + 1 < argc)
+        grid_cache = argv[++i];
       else if (std::strcmp(argv[i], "--evaluate") == 0)
         evaluating = true;
       else if (std::strcmp(argv[i], "--reach") == 0 && i + 1 < argc)
@@ -179,6 +273,7 @@ int main(int argc, char** argv) {
       else
         throw Error(std::string("unknown option ") + argv[i]);
     }
+    if (!(grid_weight > 0) || !(real_weight > 0)) throw Error("--grid-weight and --real-weight must be numbers above 0");
     const std::vector<Sentence> sentences = read_sentences(argv[1]);
     char pattern[] = "/tmp/vocalip-ja-classes-XXXXXX";
     if (!mkdtemp(pattern)) throw Error("cannot make a temporary folder in /tmp");
@@ -207,21 +302,40 @@ int main(int argc, char** argv) {
     }
     std::filesystem::remove_all(folder);
     if (!sums) throw Error("no sentence to learn from in " + std::string(argv[1]));
-    const JapanesePhoneClasses model = sums->solve(ridge);
+    const double synthetic_frames = sums->frames();
+    const size_t real_utterances = real.empty() ? 0 : add_real(real, leave_out, real_weight, scorer, *sums);
+    std::optional<JapaneseClassSums> spread;
+    size_t spread_utterances = 0;
+    if (!grid.empty()) {
+      if (!grid_cache.empty()) std::filesystem::create_directories(grid_cache);
+      spread = grid_sums(grid, grid_weight, grid_cache, scorer, sums->layout(), spread_utterances);
+    }
+    const JapanesePhoneClasses model = sums->solve(ridge, spread ? &*spread : nullptr);
     if (evaluating) evaluate(held_out, model);
     const std::string comment =
         "Japanese phone classes through the English phone posteriors (align/japanese_phone_classes.h): made by\n"
         "scripts/train_ja_phone_classes.sh from " +
         std::to_string(trained) +
         " of JSUT's sentences spoken by Open JTalk (nitech_jp_atr503_m001 at varied speed, pitch and all-pass; " +
-        std::to_string(long(sums->frames())) +
+        std::to_string(long(synthetic_frames)) +
         " frames):\n"
         "linear discriminant analysis of each labelled frame's features, and the class bigram of Open JTalk's labels\n"
-        "(training/japanese_class_training.h).";
+        "(training/japanese_class_training.h)." +
+        (real_utterances ? "\nAlso " + std::to_string(real_utterances) +
+                               " real Japanese utterances (ja-speech: Common Voice, LibriVox, FLEURS), forced-aligned to their "
+                               "transcripts (" +
+                               std::to_string(long((sums->frames() - synthetic_frames) / real_weight)) +
+                               " frames, each weighing " + tsv_number_text(real_weight) + ")."
+                         : std::string()) +
+        (spread ? "\nThe covariance within the classes also from " + std::to_string(spread_utterances) +
+                      " GRID utterances of real English speakers, forced-aligned, read as Japanese phones (" +
+                      std::to_string(long(spread->frames() / grid_weight)) + " frames, each weighing " +
+                      tsv_number_text(grid_weight) + ")."
+                : std::string());
     std::ofstream out(argv[2], std::ios::binary);
     out << japanese_phone_classes_tsv(model, comment);
     if (!out.flush()) throw Error(std::string("cannot write ") + argv[2]);
-    std::printf("%zu sentences, %.0f frames; written to %s\n", trained, sums->frames(), argv[2]);
+    std::printf("%zu sentences, %zu real utterances; written to %s\n", trained, real_utterances, argv[2]);
   } catch (const vocalip::Error& e) {
     std::cerr << "train_ja_phone_classes: " << e.what() << "\n";
     return 1;
