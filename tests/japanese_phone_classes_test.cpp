@@ -137,7 +137,7 @@ TEST(JapanesePhoneClasses, OpenJTalkSpeechGivesMostlyTheRightVowels) {
   const double english = vowel_agreement(speech.labels, recognise_phones(audio));
   std::printf("Open JTalk's vowel frames with that vowel recognised: classes %.3f, English phone recognition %.3f\n", classes,
               english);
-  EXPECT_GE(classes, 0.8);  // measured 0.900
+  EXPECT_GE(classes, 0.8);  // measured 0.871 (0.900 before the table learnt from real voices too)
   EXPECT_GT(classes, english + 0.1);
 }
 
@@ -169,7 +169,7 @@ TEST(JapanesePhoneClasses, TheLiveDecoderFindsTheVowelsWhateverThePieces) {
   EXPECT_EQ(timelines[1].segments, timelines[2].segments);
   const double agreement = vowel_agreement(speech.labels, timelines[0]);
   std::printf("live: Open JTalk's vowel frames with that vowel recognised %.3f\n", agreement);
-  EXPECT_GE(agreement, 0.8);  // measured 0.862
+  EXPECT_GE(agreement, 0.8);  // measured 0.868 (0.862 before real voices)
   size_t bilabials = 0;
   for (size_t i = 0; i < timelines[0].segments.size(); ++i) bilabials += lip_group(timelines[0], i) == "bilabial";
   EXPECT_GE(bilabials, 2u);  // まいにち ぱん たべます: m, p, b, m
@@ -192,7 +192,8 @@ TEST(JapanesePhoneClasses, QuietNoiseIsPausesAndTheMouthRests) {
 }
 
 // Real recordings (ja-speech, the development set): the decoded vowels are the forced alignment's of the transcript
-// on more of its vowel frames than English phone recognition (what --lang en finds) has.
+// on more of its vowel frames than English phone recognition (what --lang en finds) has. The table has learnt from
+// these recordings too (scripts/train_ja_phone_classes.sh), so this is not a held-out figure (README gives those).
 TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
   VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
   const std::filesystem::path dir = shared_data() / "ja-speech/commonvoice-ja-beatrice-trainer";
@@ -211,7 +212,7 @@ TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
   }
   std::printf("the alignment's vowel frames with that vowel recognised: classes %.3f, English phone recognition %.3f\n", classes,
               english);
-  EXPECT_GE(classes, 0.58);  // measured 0.658
+  EXPECT_GE(classes, 0.58);  // measured 0.691 (0.658 before the table learnt from them)
   EXPECT_GT(classes, english);
 }
 

@@ -23,8 +23,8 @@ struct JapaneseDecoderOptions {
   double entry_cost = 0;
   int minimum_frames = 3;
   // nats a frame, added to the bilabial classes' scaled scores: the mouth must shut at a p/b/m, and the classes
-  // find too few of them in real speech.
-  double bilabial_bonus = 1.5;
+  // find too few of them in real speech (chosen on ja-speech; README "Japanese phone classes").
+  double bilabial_bonus = 1.25;
 };
 
 // The Viterbi search, a frame at a time.
