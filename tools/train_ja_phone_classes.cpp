@@ -16,7 +16,10 @@
 // parameters and print how often the class and the vowel agree with the labels. --reach, --step, --floor, --ridge: another
 // window, floor or covariance ridge (training/japanese_class_training.h), to try. --grid DIR: every utterance of the
 // GRID folder (../shared/data/grid; never grid-eval), each frame weighing W (default kJapaneseClassGridWeight) against
-// a synthetic one; --grid-cache DIR keeps their posteriors and aligned labels as --cache does.
+// a synthetic one; --grid-cache DIR keeps their posteriors and aligned labels as --cache does. --real DIR: every .flac
+// with its .txt under DIR (../shared/data/ja-speech; never ja-eval), forced-aligned, each frame weighing W (default
+// kJapaneseClassRealWeight) in the class means and the covariance; --leave-out NAME skips the folder NAME, so that a
+// table can be measured on utterances it did not learn from (bench/japanese_voice_only --classes-by-folder).
 #include <unistd.h>
 
 #include <algorithm>

@@ -172,7 +172,8 @@ JapanesePhoneClasses JapaneseClassSums::solve(double ridge, const JapaneseClassS
   Eigen::Map<Eigen::MatrixXd> within(scatter.data(), long(d), long(d));
   double total = total_;
   if (spread) {
-    within += Eigen::Map<const Eigen::MatrixXd>(spread->within_scatter().data(), long(d), long(d));
+    const std::vector<double> spread_scatter = spread->within_scatter();
+    within += Eigen::Map<const Eigen::MatrixXd>(spread_scatter.data(), long(d), long(d));
     total += spread->total_;
   }
   within /= total;
