@@ -29,7 +29,6 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,14 +39,13 @@
 #include "align/phone_recognition.h"
 #include "audio/audio.h"
 #include "core/error.h"
+#include "phones/phone_set.h"
 
 namespace {
 
 using namespace vocalip;
 
 constexpr double kCheckSeconds = 3;  // as src/cli/stream_command.cpp
-
-bool is_pause_class(const std::string& name) { return name == "SIL" || name.front() == '+'; }
 
 // Frames whose pause classes (silence and the noise models) have less than half the posterior: speech.
 std::vector<bool> speech_frames(const FramePosteriors& posteriors) {
@@ -112,9 +110,8 @@ struct Shares {
 };
 
 bool is_vowel(const std::string& phone) {
-  static const std::set<std::string> vowels = {"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER",
-                                               "EY", "IH", "IY", "OW", "OY", "UH", "UW"};
-  return vowels.count(phone) > 0;
+  const PhoneInfo* info = phone_set(Language::English).find(phone);
+  return info && info->kind == PhoneKind::Vowel;
 }
 
 // Of the loop's speech (its segments other than pauses): the share of the time in vowels, and the share of the

@@ -36,7 +36,7 @@ struct LivePhoneLoop::Impl {
 
   Impl(const AlignerOptions& options, double keep, double entry) : posteriors(options), keep_seconds(keep), entry_cost(entry) {
     for (const std::string& name : posteriors.classes())
-      phone_of_class.push_back(name == "SIL" || name.front() == '+' ? std::string(kPause) : name);
+      phone_of_class.push_back(is_pause_class(name) ? std::string(kPause) : name);
     classes = phone_of_class.size();
     cost.assign(classes * kStates, INFINITY);
     next.resize(cost.size());

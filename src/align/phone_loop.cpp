@@ -58,7 +58,7 @@ Timeline phone_loop_timeline(const FramePosteriors& posteriors, double duration,
   }
   auto phone_of = [&](size_t k) {
     const std::string& name = posteriors.classes[k];
-    return name == "SIL" || name.front() == '+' ? std::string(kPause) : name;
+    return is_pause_class(name) ? std::string(kPause) : name;
   };
   // Boundaries halfway between the two frames' times, as the aligner places them.
   for (size_t f = 0; f < frames; ++f) {

@@ -19,6 +19,9 @@ struct FramePosteriors {
   const float* frame(size_t i) const { return values.data() + i * classes.size(); }
 };
 
+// Whether a class is a pause: silence or one of the model's noise models ("+NSN+", "+SPN+", ...).
+inline bool is_pause_class(std::string_view name) { return name == "SIL" || (!name.empty() && name.front() == '+'); }
+
 // The windowed features that models read from posteriors (synth/lip_regression.h, align/japanese_phone_classes.h):
 // for each tap offset, the mean of each of `classes` over the tap_frames frames centred on frame + tap, the frames
 // beyond the recording repeating its first or last one. Prefix sums over the padded frames make each mean one
