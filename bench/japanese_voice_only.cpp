@@ -3,10 +3,10 @@
 //   japanese_voice_only [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR]
 //                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]
 //
-// --classes and --decoder try another class table or decoder parameters; --classes-only skips the other methods.
-// --classes-by-folder DIR: each utterance's classes from DIR/FOLDER.tsv, FOLDER the ja-speech folder it is in (the
-// embedded table has learnt from ja-speech: a fair figure takes each folder's from a table that left that folder out,
-// `train_ja_phone_classes ... --leave-out FOLDER`; the live stream reads only the embedded table).
+// --classes and --decoder try another class table (offline and live) or decoder parameters (offline only);
+// --classes-only skips the other methods. --classes-by-folder DIR: each utterance's classes, offline and live, from
+// DIR/FOLDER.tsv, FOLDER the ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure
+// takes each folder's from a table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -103,11 +103,10 @@ struct LiveCost {
   double seconds = 0, slowest_piece = 0;
 };
 
-Estimate live(const Audio& audio, const UnitModel& model, LiveCost& cost) {
+Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options, LiveCost& cost) {
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
-  StreamOptions options;
   options.recognised_language = Language::Japanese;
   StreamingLipSync sync(model, options);
   Estimate e{{options.synthesis.fps, sync.targets(), std::vector<std::vector<double>>(sync.targets().size())}, {}};
@@ -221,17 +220,19 @@ int run(const Settings& settings) {
         limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
     const Timeline aligned = aligner.align(audio, front_end.read(text));
     const SynthesisResult reference = synthesize(aligned, model);
-    Scores scores[kMethods];
-    if (!settings.classes_only) {
-      scores[0] = score(aligned, reference, offline(recognise_phones(audio), model));
-      scores[2] = score(aligned, reference, live(audio, model, live_cost));
-    }
-    const std::clock_t classes_start = std::clock();
     std::optional<JapanesePhoneClasses> own;
     if (!settings.classes_by_folder.empty()) {
       const std::filesystem::path path = settings.classes_by_folder / (file.parent_path().filename().string() + ".tsv");
       own = parse_japanese_phone_classes(limits::read_limited_file(path, 64 << 20, "class table"), path.string());
     }
+    Scores scores[kMethods];
+    if (!settings.classes_only) {
+      scores[0] = score(aligned, reference, offline(recognise_phones(audio), model));
+      StreamOptions stream;
+      stream.japanese_classes = own ? &*own : &classes;
+      scores[2] = score(aligned, reference, live(audio, model, stream, live_cost));
+    }
+    const std::clock_t classes_start = std::clock();
     const Timeline decoded =
         decode_japanese_phones(scorer.score(audio), audio.duration(), own ? *own : classes, settings.decoder);
     classes_seconds += double(std::clock() - classes_start) / CLOCKS_PER_SEC;

@@ -97,7 +97,8 @@ struct StreamingLipSync::Impl {
         posteriors = own_posteriors.get();
       }
     } else if (language == Language::Japanese) {
-      phone_source = std::make_unique<StreamingJapaneseDecoder>(options.aligner);  // as `animate --lang ja`
+      phone_source = std::make_unique<StreamingJapaneseDecoder>(  // as `animate --lang ja`
+          options.aligner, options.japanese_classes ? *options.japanese_classes : default_japanese_phone_classes());
     } else {
       regression = live_regression;
       if (regression->classes.empty()) throw Error("this build has no live lip regression for lips from the voice alone");

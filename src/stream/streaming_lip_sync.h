@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "align/aligner.h"
+#include "align/japanese_phone_classes.h"
 #include "align/stream_phones.h"
 #include "model/unit_model.h"
 #include "synth/synthesize.h"
@@ -53,6 +54,9 @@ struct StreamOptions {
   SynthesisOptions synthesis;  // fps, rig targets and the synthesis stage's own options
   AlignerOptions aligner;
   Language recognised_language = Language::English;  // without a transcript: the phones recognised
+  // Japanese without a transcript: the phone classes decoded (null: default_japanese_phone_classes()); they must
+  // outlive the stream. Another table measures the stream fairly where the embedded one has learnt the speech.
+  const JapanesePhoneClasses* japanese_classes = nullptr;
   // English: the live lip regression (null: default_live_lip_regression()), for the lips from the voice alone and
   // for the share of them mixed in with a transcript.
   const LipRegression* live_regression = nullptr;
