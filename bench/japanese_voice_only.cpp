@@ -1,12 +1,13 @@
 // Japanese lip sync from the voice alone against the same with the transcript (issue 12): one table, one run.
 //
 //   japanese_voice_only [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR]
-//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]
+//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--classes-only]
 //
-// --classes and --decoder try another class table (offline and live) or decoder parameters (offline only);
-// --classes-only skips the other methods. --classes-by-folder DIR: each utterance's classes, offline and live, from
-// DIR/FOLDER.tsv, FOLDER the ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure
-// takes each folder's from a table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`).
+// --classes and --decoder try another class table (offline and live) or decoder parameters (offline only), --seam
+// another seam for the live stream (StreamOptions::japanese_live_seam_seconds); --classes-only skips the other
+// methods. --classes-by-folder DIR: each utterance's classes, offline and live, from DIR/FOLDER.tsv, FOLDER the
+// ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure takes each folder's from a
+// table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -196,6 +197,7 @@ struct Settings {
   std::filesystem::path classes_by_folder;
   JapaneseDecoderOptions decoder;
   bool classes_only = false;
+  double seam = StreamOptions{}.japanese_live_seam_seconds;
 };
 
 int run(const Settings& settings) {
@@ -230,6 +232,7 @@ int run(const Settings& settings) {
       scores[0] = score(aligned, reference, offline(recognise_phones(audio), model));
       StreamOptions stream;
       stream.japanese_classes = own ? &*own : &classes;
+      stream.japanese_live_seam_seconds = settings.seam;
       scores[2] = score(aligned, reference, live(audio, model, stream, live_cost));
     }
     const std::clock_t classes_start = std::clock();
@@ -268,12 +271,14 @@ int main(int argc, char** argv) {
         if (std::sscanf(argv[++i], "%lf,%lf,%lf,%d,%lf", &d.score_scale, &d.language_weight, &d.entry_cost, &d.minimum_frames,
                         &d.bilabial_bonus) < 4)
           throw Error("--decoder takes SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]");
+      } else if (std::strcmp(argv[i], "--seam") == 0 && i + 1 < argc) {
+        settings.seam = std::atof(argv[++i]);
       } else if (std::strcmp(argv[i], "--classes-only") == 0) {
         settings.classes_only = true;
       } else {
         std::fprintf(stderr,
                      "usage: %s [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR] [--decoder "
-                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--classes-only]\n",
+                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--classes-only]\n",
                      argv[0]);
         return 2;
       }

@@ -18,6 +18,8 @@
 #include "core/error.h"
 #include "model/default_model.h"
 #include "phones/phone_set.h"
+#include "stream/streaming_lip_sync.h"
+#include "synth/blend_weights.h"
 #include "synth/synthesize.h"
 #include "test_support.h"
 #include "text/japanese.h"
@@ -173,6 +175,51 @@ TEST(JapanesePhoneClasses, TheLiveDecoderFindsTheVowelsWhateverThePieces) {
   size_t bilabials = 0;
   for (size_t i = 0; i < timelines[0].segments.size(); ++i) bilabials += lip_group(timelines[0], i) == "bilabial";
   EXPECT_GE(bilabials, 2u);  // まいにち ぱん たべます: m, p, b, m
+}
+
+// Of Open JTalk's labelled m/b/p, how many the live stream without a transcript (`vocalip stream --lang ja`) shuts a
+// rig's mouth at: every vowel weight near 0 (the lips they show at most 0.05 high) within 40 ms of the phone, as
+// bench/japanese_voice_only counts them.
+size_t live_shut_bilabials(const SynthesisedSpeech& speech) {
+  const Audio audio = load_audio(speech.wav);
+  const Audio mono = to_mono_resampled(audio.samples, 1, audio.sample_rate);
+  std::vector<std::int16_t> pcm(mono.samples.size());
+  std::transform(mono.samples.begin(), mono.samples.end(), pcm.begin(),
+                 [](float x) { return std::int16_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767)); });
+  StreamOptions options;
+  options.recognised_language = Language::Japanese;
+  StreamingLipSync sync(default_model(), options);
+  WeightTrack weights{options.synthesis.fps, sync.targets(), std::vector<std::vector<double>>(sync.targets().size())};
+  auto add = [&weights](const std::vector<StreamFrame>& frames) {
+    for (const StreamFrame& f : frames)
+      for (size_t n = 0; n < f.weights.size(); ++n) weights.weights[n].push_back(f.weights[n]);
+  };
+  for (size_t i = 0; i < pcm.size(); i += 1600) add(sync.push(std::span(pcm).subspan(i, std::min<size_t>(1600, pcm.size() - i))));
+  add(sync.finish());
+  const LipTrajectory shown = reproduce_lips(weights, vowel_blend_targets(default_model()));
+  size_t shut = 0;
+  for (size_t i = 0; i < speech.labels.segments.size(); ++i) {
+    if (lip_group(speech.labels, i) != "bilabial") continue;
+    const PhoneSegment& s = speech.labels.segments[i];
+    bool closed = false;
+    for (size_t k = 0; k < shown.samples.size(); ++k)
+      closed = closed || (std::abs(shown.time(k) - (s.start + s.end) / 2) <= (s.end - s.start) / 2 + 0.04 &&
+                          shown.samples[k].height <= 0.05);
+    shut += closed;
+  }
+  return shut;
+}
+
+// The stream's frames follow a new window's phones quickly enough (StreamOptions::japanese_live_seam_seconds) that a
+// bilabial the decoder finds late still shuts the mouth.
+TEST(JapanesePhoneClasses, TheLiveMouthShutsAtTheBilabials) {
+  if (!open_jtalk_available()) GTEST_SKIP() << "Open JTalk is not installed (scripts/setup.sh installs it)";
+  testing::TempDir dir;
+  const SynthesisedSpeech speech = open_jtalk_speak("まいにち、ぱんをたべます。えきまであるいてごふんです。", dir / "ja.wav");
+  size_t bilabials = 0;
+  for (size_t i = 0; i < speech.labels.segments.size(); ++i) bilabials += lip_group(speech.labels, i) == "bilabial";
+  ASSERT_EQ(bilabials, 5u);                    // まいにち ぱん たべます えきまで: m, p, b, m, m
+  EXPECT_GE(live_shut_bilabials(speech), 4u);  // measured 5 (3 at the seam of 0.05 s used before)
 }
 
 // Quiet room noise (no speech) through what `animate --lang ja` runs: pauses only, so the mouth rests.

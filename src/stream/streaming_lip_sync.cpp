@@ -48,9 +48,8 @@ void check(const StreamOptions& options) {
   if (!(options.history > 0 && options.history <= 60)) fail("stream history must be more than 0 and at most 60 s");
   if (!(options.live_recognition_history > 0 && options.live_recognition_history <= 60))
     fail("stream history without a transcript must be more than 0 and at most 60 s");
-  if (!(options.seam_seconds > 0 && options.seam_seconds <= 10) ||
-      !(options.live_seam_seconds > 0 && options.live_seam_seconds <= 10))
-    fail("stream seam time must be more than 0 and at most 10 s");
+  for (double seam : {options.seam_seconds, options.live_seam_seconds, options.japanese_live_seam_seconds})
+    if (!(seam > 0 && seam <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
   if (!(options.live_closure_threshold >= 0 && options.live_closure_threshold <= 1))
     fail("the live closure threshold must be within [0, 1]");
   if (!(options.synthesis.fps >= kMinFps && options.synthesis.fps <= kMaxFps)) {
@@ -212,7 +211,10 @@ struct StreamingLipSync::Impl {
       const size_t i = k - first_frame;
       return k >= first_frame && i < lip.size() ? lip[i] : LipSample{};
     };
-    const double decay = std::exp(-1 / (fps * (recognised && posteriors ? options.live_seam_seconds : options.seam_seconds)));
+    const double seam = !recognised                     ? options.seam_seconds
+                        : language == Language::English ? options.live_seam_seconds
+                                                        : options.japanese_live_seam_seconds;
+    const double decay = std::exp(-1 / (fps * seam));
     std::vector<double> weight_offset(targets.size(), 0.0);
     LipSample lip_offset;
     if (from > 0) {

@@ -28,7 +28,8 @@
 // "closed"; a closure that shapes the frames out is kept for the windows after (stream/kept_closures.h), so that a
 // closure found late still shuts the mouth. Each window holds live_recognition_history seconds before the frame.
 // Japanese: the Japanese phone classes decoded from the same live posteriors (align/streaming_japanese_decoder.h),
-// synthesised as they are found.
+// synthesised as they are found, each window's result taking over fast (japanese_live_seam_seconds) so that a
+// bilabial decoded late still shuts the mouth.
 //
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
 #include <cstdint>
@@ -71,6 +72,12 @@ struct StreamOptions {
   // stream/kept_closures.h: 91.4-100 %, 0.659 / 0.620).
   double live_seam_seconds = 0.02;
   double live_closure_threshold = 0.05;
+  // Without a transcript, Japanese: the seam time instead of seam_seconds. The seam keeps the frames out near what the
+  // windows before showed, so a bilabial that the decoder's provisional phones have only shortly before its frames go
+  // out shut the mouth too late or not at all (ja-speech, bench/japanese_voice_only --classes-by-folder, each folder
+  // decoded with a class table that left it out: vowel / pooled r / shut at m/b/p: 0.05 s 55.8 % / 0.585 / 47.8 %;
+  // 0.04 s 55.8 % / 0.583 / 55.2 %; 0.03 s 55.1 % / 0.578 / 62.7 %, as offline; 0.02 s 54.4 % / 0.571 / 62.7 %).
+  double japanese_live_seam_seconds = 0.03;
   // Without a transcript, the s of phones before the frame that each window holds, instead of `history`: the
   // window's cost grows with its length, and the regressed lips need none of it (GRID validation, live height r
   // trajectory / shown at seam 0.05 s and threshold 0.3: 0.5 s 0.656 / 0.623, 1 s 0.655 / 0.623; with the expected
