@@ -7,7 +7,9 @@
 // another seam for the live stream (StreamOptions::japanese_live_seam_seconds); --classes-only skips the other
 // methods. --classes-by-folder DIR: each utterance's classes, offline and live, from DIR/FOLDER.tsv, FOLDER the
 // ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure takes each folder's from a
-// table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`).
+// table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`), and the lips expected under the
+// confusions of that table's recognition counted on the other folders (as scripts/train_phone_confusion.sh counts the
+// embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -31,9 +33,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,8 +53,11 @@
 #include "phones/phone_set.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/blend_weights.h"
+#include "synth/phone_confusion.h"
 #include "synth/synthesize.h"
 #include "text/japanese.h"
+#include "training/japanese_speech.h"
+#include "training/phone_confusion_counts.h"
 
 namespace {
 
@@ -95,8 +102,11 @@ struct Estimate {
   LipTrajectory shown;
 };
 
-Estimate offline(const Timeline& timeline, const UnitModel& model) {
-  SynthesisResult result = synthesize(timeline, model);
+// confusion: null for the embedded table of the timeline's language.
+Estimate offline(const Timeline& timeline, const UnitModel& model, const PhoneConfusion* confusion = nullptr) {
+  SynthesisOptions options;
+  options.confusion = confusion;
+  SynthesisResult result = synthesize(timeline, model, options);
   return {std::move(result.weights), std::move(result.reproduction)};
 }
 
@@ -181,16 +191,6 @@ void print_row(const std::string& name, double seconds, const Scores (&s)[kMetho
   std::printf("\n");
 }
 
-std::vector<std::filesystem::path> utterances(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> out;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir))
-    if (entry.path().extension() == ".flac" &&
-        std::filesystem::exists(std::filesystem::path(entry.path()).replace_extension(".txt")))
-      out.push_back(entry.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 struct Settings {
   std::filesystem::path dir = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "ja-speech";
   std::optional<JapanesePhoneClasses> classes;
@@ -200,15 +200,62 @@ struct Settings {
   double seam = StreamOptions{}.japanese_live_seam_seconds;
 };
 
+// One utterance of ja-speech, with what every method needs of it.
+struct Utterance {
+  std::filesystem::path file;
+  Audio audio;
+  Timeline aligned;              // the transcript's forced alignment
+  FramePosteriors posteriors;    // the English phone posteriors the Japanese classes read
+  double posterior_seconds = 0;  // CPU to score them
+  std::string folder() const { return file.parent_path().filename().string(); }
+};
+
+// --classes-by-folder: each folder's class table, and the confusions of the recogniser with it as
+// scripts/train_phone_confusion.sh counts the embedded table's on all of ja-speech, here on the other folders only
+// (the embedded confusions have seen every folder).
+struct FolderRecognition {
+  JapanesePhoneClasses classes;
+  PhoneConfusion confusion;
+};
+
+std::map<std::string, FolderRecognition> by_folder(const std::vector<Utterance>& utterances, const Settings& settings) {
+  std::map<std::string, FolderRecognition> out;
+  for (const Utterance& u : utterances) {
+    if (out.count(u.folder())) continue;
+    const std::filesystem::path path = settings.classes_by_folder / (u.folder() + ".tsv");
+    FolderRecognition& f = out[u.folder()];
+    f.classes = parse_japanese_phone_classes(limits::read_limited_file(path, 64 << 20, "class table"), path.string());
+    PhoneConfusionCounts counts;
+    for (const Utterance& v : utterances)
+      if (v.folder() != u.folder())
+        count_phone_confusion(decode_japanese_phones(v.posteriors, v.audio.duration(), f.classes, settings.decoder), v.aligned,
+                              counts);
+    f.confusion = phone_confusion_from_counts(counts);
+  }
+  return out;
+}
+
 int run(const Settings& settings) {
-  const std::filesystem::path& dir = settings.dir;
   const JapanesePhoneClasses& classes = settings.classes ? *settings.classes : default_japanese_phone_classes();
-  const std::vector<std::filesystem::path> files = utterances(dir);
-  if (files.empty()) throw Error("no .flac with its .txt under " + dir.string());
+  const std::vector<std::filesystem::path> files = japanese_speech_files(settings.dir);
+  if (files.empty()) throw Error("no .flac with its .txt under " + settings.dir.string());
   JapaneseFrontEnd front_end;
   Aligner aligner;
   const UnitModel& model = default_model();
   PhonePosteriorScorer scorer;
+  std::vector<Utterance> utterances;
+  for (const std::filesystem::path& file : files) {
+    Utterance u{file, load_audio(file)};
+    const std::string text =
+        limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
+    u.aligned = aligner.align(u.audio, front_end.read(text));
+    const std::clock_t start = std::clock();
+    u.posteriors = scorer.score(u.audio);
+    u.posterior_seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+    utterances.push_back(std::move(u));
+  }
+  const std::map<std::string, FolderRecognition> folders =
+      settings.classes_by_folder.empty() ? std::map<std::string, FolderRecognition>{} : by_folder(utterances, settings);
   Scores all[kMethods];
   double audio_seconds = 0, classes_seconds = 0;
   LiveCost live_cost;
@@ -216,32 +263,25 @@ int run(const Settings& settings) {
       "| utterance | s | speech frames | vowel: en-us LM | ja classes | ja classes live | r: en-us LM | ja classes | ja classes "
       "live | m/b/p | closed: en-us LM | ja classes | ja classes live |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::filesystem::path& file : files) {
-    const Audio audio = load_audio(file);
-    const std::string text =
-        limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
-    const Timeline aligned = aligner.align(audio, front_end.read(text));
-    const SynthesisResult reference = synthesize(aligned, model);
-    std::optional<JapanesePhoneClasses> own;
-    if (!settings.classes_by_folder.empty()) {
-      const std::filesystem::path path = settings.classes_by_folder / (file.parent_path().filename().string() + ".tsv");
-      own = parse_japanese_phone_classes(limits::read_limited_file(path, 64 << 20, "class table"), path.string());
-    }
+  for (const Utterance& u : utterances) {
+    const SynthesisResult reference = synthesize(u.aligned, model);
+    const FolderRecognition* own = folders.empty() ? nullptr : &folders.at(u.folder());
     Scores scores[kMethods];
     if (!settings.classes_only) {
-      scores[0] = score(aligned, reference, offline(recognise_phones(audio), model));
+      scores[0] = score(u.aligned, reference, offline(recognise_phones(u.audio), model));
       StreamOptions stream;
-      stream.japanese_classes = own ? &*own : &classes;
+      stream.japanese_classes = own ? &own->classes : &classes;
+      stream.synthesis.confusion = own ? &own->confusion : nullptr;
       stream.japanese_live_seam_seconds = settings.seam;
-      scores[2] = score(aligned, reference, live(audio, model, stream, live_cost));
+      scores[2] = score(u.aligned, reference, live(u.audio, model, stream, live_cost));
     }
-    const std::clock_t classes_start = std::clock();
+    const std::clock_t start = std::clock();
     const Timeline decoded =
-        decode_japanese_phones(scorer.score(audio), audio.duration(), own ? *own : classes, settings.decoder);
-    classes_seconds += double(std::clock() - classes_start) / CLOCKS_PER_SEC;
-    audio_seconds += audio.duration();
-    scores[1] = score(aligned, reference, offline(decoded, model));
-    print_row(file.stem().string(), audio.duration(), scores);
+        decode_japanese_phones(u.posteriors, u.audio.duration(), own ? own->classes : classes, settings.decoder);
+    classes_seconds += u.posterior_seconds + double(std::clock() - start) / CLOCKS_PER_SEC;
+    audio_seconds += u.audio.duration();
+    scores[1] = score(u.aligned, reference, offline(decoded, model, own ? &own->confusion : nullptr));
+    print_row(u.file.stem().string(), u.audio.duration(), scores);
     for (int m = 0; m < kMethods; ++m) all[m].add(scores[m]);
   }
   print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all);

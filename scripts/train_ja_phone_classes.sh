@@ -12,6 +12,9 @@
 #   scripts/train_ja_phone_classes.sh             write data/recognition/ja_phone_classes.tsv (rebuild vocalip to embed it)
 #   scripts/train_ja_phone_classes.sh --check     relearn into a temporary file and cmp it with the committed table
 #
+# The Japanese recogniser's confusions (data/recognition/ja_confusion.tsv) are counted with this table: recount them
+# after writing a new one (scripts/train_phone_confusion.sh).
+#
 # Builds the tool in $VOCALIP_BUILD_DIR (default: build/). Every EVERY-th sentence is spoken (default 2: 2,500).
 set -eu
 repo=$(cd "$(dirname "$0")/.." && pwd)

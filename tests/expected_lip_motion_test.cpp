@@ -1,12 +1,14 @@
 // Synthesis of recognised timelines (synth/expected_lip_motion.h): the lips expected under the recogniser's
-// confusions (synth/phone_confusion.h, data/recognition/en_confusion.tsv).
+// confusions (synth/phone_confusion.h, data/recognition/en_confusion.tsv and ja_confusion.tsv).
 #include "synth/expected_lip_motion.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "align/aligner.h"
+#include "align/japanese_phone_classes.h"
 #include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
@@ -108,6 +110,31 @@ TEST(PhoneConfusion, TheEmbeddedTableCoversTheRecognisersPhonesWithEnglishPhones
   EXPECT_GT(silence, 0.7);
 }
 
+TEST(PhoneConfusion, TheEmbeddedJapaneseTableCoversTheDecodersPhonesWithJapanesePhones) {
+  const PhoneConfusion& c = default_phone_confusion(Language::Japanese);
+  const PhoneSet& japanese = phone_set(Language::Japanese);
+  for (const std::string& phone : default_japanese_phone_classes().phones) EXPECT_TRUE(c.given.count(phone)) << phone;
+  for (const auto& [recognised, outcomes] : c.given) {
+    EXPECT_TRUE(recognised == kPause || japanese.find(recognised)) << recognised;
+    double sum = 0;
+    for (const PhoneConfusion::Outcome& o : outcomes) {
+      EXPECT_TRUE(o.phone == kPause || japanese.find(o.phone)) << recognised << " -> " << o.phone;
+      sum += o.probability;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12) << recognised;
+  }
+  // Each recognised vowel is most often that vowel, but not always.
+  for (const char* vowel : {"a", "i", "u", "e", "o"}) {
+    double same = 0, most = 0;
+    for (const PhoneConfusion::Outcome& o : c.given.at(vowel)) {
+      if (o.phone == vowel) same = o.probability;
+      most = std::max(most, o.probability);
+    }
+    EXPECT_EQ(same, most) << vowel;
+    EXPECT_LT(same, 0.95) << vowel;
+  }
+}
+
 TEST(ExpectedLipMotion, DrawsReplacePhonesByTheirRowAndMergeEqualNeighbours) {
   // Outcomes in phone-name order: IH is AA below 0.25, IH above.
   const PhoneConfusion c = parse_phone_confusion("IH\tIH\t3\nIH\tAA\t1\nN\tAA\t1\n", "test");
@@ -177,6 +204,18 @@ TEST(ExpectedLipMotion, SynthesisOfARecognisedTimelineUsesItDeterministically) {
   EXPECT_EQ(synthesize(recognised, default_model(), as_recognised).weights.weights, transcript.weights.weights);
   as_recognised.recognition_samples = -1;
   EXPECT_THROW(synthesize(recognised, default_model(), as_recognised), Error);
+}
+
+TEST(ExpectedLipMotion, ARecognisedJapaneseTimelineTakesTheJapaneseConfusions) {
+  Timeline recognised = recognised_timeline_of(
+      {{0, 0.3, "sil"}, {0.3, 0.38, "k"}, {0.38, 0.5, "o"}, {0.5, 0.58, "m"}, {0.58, 0.8, "a"}, {0.8, 1.2, "sil"}});
+  recognised.language = Language::Japanese;
+  SynthesisOptions japanese, as_decoded;
+  japanese.confusion = &default_phone_confusion(Language::Japanese);
+  as_decoded.recognition_samples = 0;
+  const SynthesisResult plain = synthesize(recognised, default_model());
+  EXPECT_EQ(plain.weights.weights, synthesize(recognised, default_model(), japanese).weights.weights);
+  EXPECT_NE(plain.weights.weights, synthesize(recognised, default_model(), as_decoded).weights.weights);
 }
 
 // On real speech without its text, the expected lips follow the lips synthesised from the transcript more closely

@@ -44,6 +44,7 @@
 #include "timing/open_jtalk.h"
 #include "training/grid_corpus.h"
 #include "training/japanese_class_training.h"
+#include "training/japanese_speech.h"
 
 namespace {
 
@@ -164,9 +165,7 @@ size_t add_real(const std::filesystem::path& dir, const std::string& leave_out, 
   if (!std::filesystem::is_directory(dir)) throw Error("--real " + dir.string() + ": not a folder");
   std::vector<std::filesystem::path> files;
   size_t left_out = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    const std::filesystem::path& p = entry.path();
-    if (p.extension() != ".flac" || !std::filesystem::exists(std::filesystem::path(p).replace_extension(".txt"))) continue;
+  for (const std::filesystem::path& p : japanese_speech_files(dir)) {
     if (p.parent_path().filename() == leave_out)
       ++left_out;
     else
@@ -176,7 +175,6 @@ size_t add_real(const std::filesystem::path& dir, const std::string& leave_out, 
   if (!leave_out.empty() && left_out == 0)
     throw Error("--leave-out " + leave_out + ": no utterance of that folder in " + dir.string());
   if (files.empty()) throw Error("--real " + dir.string() + ": no .flac with its .txt to learn from");
-  std::sort(files.begin(), files.end());
   JapaneseFrontEnd front_end;
   Aligner aligner;
   for (const std::filesystem::path& file : files) {

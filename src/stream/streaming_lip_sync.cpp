@@ -176,6 +176,11 @@ struct StreamingLipSync::Impl {
       if (!timeline.segments.empty()) timeline = with_closures(timeline, in_window);
     }
     SynthesisOptions synthesis = options.synthesis;
+    // Japanese without a transcript: the phones as decoded. The lips expected under the confusions (synthesize.h),
+    // as `animate` takes them, gain less live than offline and close less, at several times the CPU a piece
+    // (ja-speech, bench/japanese_voice_only --classes-by-folder, vowel / r / shut at m/b/p, slowest 100 ms piece:
+    // 64 draws 56.0 % / 0.581 / 61.2 %, 40 ms; 8 draws 56.1 % / 0.571 / 61.2 %, 6.1 ms; none 55.1 % / 0.578 / 62.7 %, 3.8 ms).
+    if (recognised && language == Language::Japanese) synthesis.recognition_samples = 0;
     // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
     synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;
     synthesis.motion.rest_at_end = synthesis.blend.rest_at_end = finished;

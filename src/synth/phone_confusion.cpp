@@ -38,12 +38,14 @@ PhoneConfusion parse_phone_confusion(std::string_view tsv, std::string_view sour
   return phone_confusion_from_counts(counts);
 }
 
-const PhoneConfusion& default_phone_confusion() {
-  static const PhoneConfusion confusion = [] {
-    auto text = embedded_file("recognition/en_confusion.tsv");
-    return text ? parse_phone_confusion(*text, "recognition/en_confusion.tsv") : PhoneConfusion{};
-  }();
-  return confusion;
+const PhoneConfusion& default_phone_confusion(Language language) {
+  auto load = [](const char* name) {
+    auto text = embedded_file(name);
+    return text ? parse_phone_confusion(*text, name) : PhoneConfusion{};
+  };
+  static const PhoneConfusion english = load("recognition/en_confusion.tsv");
+  static const PhoneConfusion japanese = load("recognition/ja_confusion.tsv");
+  return language == Language::Japanese ? japanese : english;
 }
 
 }  // namespace vocalip

@@ -1,12 +1,15 @@
 #pragma once
 // What the phone recogniser's phones stand for: for each recognised phone, how often the phone really spoken
-// (the forced alignment with the transcript, at the recognised segment's middle) is each phone. Counted on the
-// GRID training split (tools/train_phone_confusion, data/recognition/en_confusion.tsv) and used by synthesis of
-// recognised timelines (synth/expected_lip_motion.h).
+// (the forced alignment with the transcript, at the recognised segment's middle) is each phone. Counted by
+// tools/train_phone_confusion: English on the GRID training split (data/recognition/en_confusion.tsv), Japanese on
+// the real speech of ja-speech (data/recognition/ja_confusion.tsv); used by synthesis of recognised timelines
+// (synth/expected_lip_motion.h).
 #include <map>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "core/timeline.h"
 
 namespace vocalip {
 
@@ -29,7 +32,8 @@ PhoneConfusion phone_confusion_from_counts(const PhoneConfusionCounts& counts);
 // naming source and line for a malformed row.
 PhoneConfusion parse_phone_confusion(std::string_view tsv, std::string_view source);
 
-// English: data/recognition/en_confusion.tsv, parsed on first use. Empty if this build has none embedded.
-const PhoneConfusion& default_phone_confusion();
+// The embedded table of the language (data/recognition/en_confusion.tsv or ja_confusion.tsv), parsed on first
+// use. Empty if this build has none embedded.
+const PhoneConfusion& default_phone_confusion(Language language = Language::English);
 
 }  // namespace vocalip

@@ -79,7 +79,7 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
     return result;
   }
   if (options.recognition_samples < 0) throw Error("internal: recognition_samples must not be negative");
-  // The confusions are counted for the English recogniser (a Japanese timeline's phones are Japanese ones).
+  // The lip regression is learnt on English lips; the confusions are counted for each language's recogniser.
   const bool recognised_english = timeline.recognised && timeline.language == Language::English;
   const bool regressed = recognised_english && options.posteriors;
   if (regressed && !(options.regression_weight >= 0 && options.regression_weight <= 1))
@@ -90,10 +90,10 @@ SynthesisResult synthesize(const Timeline& timeline, const UnitModel& model, con
 
   if (regressed && options.regression_weight == 1)
     result.motion.trajectory = {};
-  else if (recognised_english && options.recognition_samples > 0)
-    result.motion =
-        expected_lip_motion(timeline, model, options.motion, options.confusion ? *options.confusion : default_phone_confusion(),
-                            options.recognition_samples);
+  else if (timeline.recognised && options.recognition_samples > 0)
+    result.motion = expected_lip_motion(timeline, model, options.motion,
+                                        options.confusion ? *options.confusion : default_phone_confusion(timeline.language),
+                                        options.recognition_samples);
   else
     result.motion = estimate_lip_motion(timeline, model, options.motion);
   // With the regression, the blend fit closes the mouth at its closures too.

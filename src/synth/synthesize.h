@@ -35,9 +35,10 @@ struct SynthesisOptions {
   // Rig shapes beyond the five vowels, e.g. {"closed", {0, -0.05}, {"bilabial"}} or a f/v shape on
   // "labiodental" segments. Their weights follow the vowels' in the track.
   std::vector<BlendTarget> extra_targets;
-  // A recognised English timeline (Timeline::recognised) gets the lips expected under the recogniser's confusions
+  // A recognised timeline (Timeline::recognised) gets the lips expected under the recogniser's confusions
   // (synth/expected_lip_motion.h): the mean of this many draws; 0 takes its phones as they are. confusion: null
-  // for the embedded English table (default_phone_confusion()); phones it has no row for are kept as they are.
+  // for the embedded table of the timeline's language (default_phone_confusion); phones it has no row for are kept
+  // as they are.
   int recognition_samples = 64;
   const PhoneConfusion* confusion = nullptr;
   // The recording's frame-level phone posteriors (align/phone_posteriors.h), for a recognised English timeline: its
