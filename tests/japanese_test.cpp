@@ -11,6 +11,7 @@
 #include "phones/phone_set.h"
 #include "test_support.h"
 #include "text/japanese.h"
+#include "text/kana.h"
 
 namespace vocalip {
 namespace {

@@ -42,12 +42,4 @@ class JapaneseFrontEnd {
   std::unique_ptr<Impl> impl_;
 };
 
-// Katakana or hiragana -> phonemes (a i u e o, long vowels a: ..., N, cl, ky ...), by the table
-// data/text/kana_phonemes.tsv. ー lengthens the previous vowel; ’ devoices it. Throws Error on a
-// character that is not kana. Pure; exposed for tests.
-std::vector<std::string> kana_to_phonemes(std::string_view kana);
-
-// True if the text holds punctuation that Japanese reads as a pause (、。！？… and the like).
-bool has_pause_mark(std::string_view text);
-
 }  // namespace vocalip

@@ -12,6 +12,7 @@
 #include "core/tsv.h"
 #include "phones/phone_set.h"
 #include "text/japanese.h"
+#include "text/kana.h"
 #include "timing/open_jtalk.h"
 
 namespace vocalip {

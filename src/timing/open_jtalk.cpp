@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "text/japanese.h"
+#include "text/kana.h"
 
 extern char** environ;
 
