@@ -1,7 +1,7 @@
 // Japanese lip sync from the voice alone against the same with the transcript (issue 12): one table, one run.
 //
 //   japanese_voice_only [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR]
-//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--classes-only]
+//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]] [--seam SECONDS] [--classes-only]
 //
 // --classes and --decoder try another class table (offline and live) or decoder parameters (offline only), --seam
 // another seam for the live stream (StreamOptions::japanese_live_seam_seconds); --classes-only skips the other
@@ -308,9 +308,9 @@ int main(int argc, char** argv) {
         settings.classes_by_folder = argv[++i];
       } else if (std::strcmp(argv[i], "--decoder") == 0 && i + 1 < argc) {
         JapaneseDecoderOptions& d = settings.decoder;
-        if (std::sscanf(argv[++i], "%lf,%lf,%lf,%d,%lf", &d.score_scale, &d.language_weight, &d.entry_cost, &d.minimum_frames,
-                        &d.bilabial_bonus) < 4)
-          throw Error("--decoder takes SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]");
+        if (std::sscanf(argv[++i], "%lf,%lf,%lf,%d,%lf,%lf", &d.score_scale, &d.language_weight, &d.entry_cost, &d.minimum_frames,
+                        &d.bilabial_bonus, &d.m_bonus) < 4)
+          throw Error("--decoder takes SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]");
       } else if (std::strcmp(argv[i], "--seam") == 0 && i + 1 < argc) {
         settings.seam = std::atof(argv[++i]);
       } else if (std::strcmp(argv[i], "--classes-only") == 0) {
@@ -318,7 +318,7 @@ int main(int argc, char** argv) {
       } else {
         std::fprintf(stderr,
                      "usage: %s [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR] [--decoder "
-                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--classes-only]\n",
+                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]] [--seam SECONDS] [--classes-only]\n",
                      argv[0]);
         return 2;
       }

@@ -263,5 +263,45 @@ TEST(JapanesePhoneClasses, RealSpeechVowelsAgreeWithTheAlignment) {
   EXPECT_GT(classes, english);
 }
 
+// The phones JapanesePhoneSearch finds in class scores made up frame by frame: a pause, a nasal that scores as n
+// by `edge` more than as m, the vowel a, a pause.
+std::vector<std::string> decoded_nasal(double edge, const JapaneseDecoderOptions& options) {
+  const JapanesePhoneClasses& model = default_japanese_phone_classes();
+  auto index = [&](const char* name) {
+    return size_t(std::find(model.names.begin(), model.names.end(), name) - model.names.begin());
+  };
+  std::vector<std::vector<double>> frames;
+  auto add = [&](int count, const std::vector<std::pair<const char*, double>>& scores) {
+    for (int f = 0; f < count; ++f) {
+      std::vector<double> row(model.names.size(), -200);
+      for (const auto& [name, score] : scores) row[index(name)] = score;
+      frames.push_back(row);
+    }
+  };
+  add(20, {{"sil", 0}});
+  add(30, {{"n", 0}, {"m", -edge}});
+  add(20, {{"a", 0}});
+  add(20, {{"sil", 0}});
+  JapanesePhoneSearch search(model, options);
+  for (const std::vector<double>& row : frames) search.advance(row.data());
+  std::vector<std::string> phones;
+  for (size_t c : search.best_path(0, true))
+    if (phones.empty() || phones.back() != model.phones[c]) phones.push_back(model.phones[c]);
+  return phones;
+}
+
+// m gets a larger bonus than b and p (JapaneseDecoderOptions::m_bonus): the classes hear most real m as n or N, so a
+// nasal that sounds a little more like n than m is decoded as m, and the mouth shuts; with m's bonus that of b and p
+// it is n.
+TEST(JapanesePhoneClasses, ANasalNearlyAsLikeMAsNIsDecodedAsM) {
+  JapaneseDecoderOptions options;
+  ASSERT_GT(options.m_bonus, options.bilabial_bonus);
+  // Per frame, the edge of n over m is halfway between the two bonuses (in the scores' units).
+  const double edge = (options.m_bonus + options.bilabial_bonus) / 2 / options.score_scale;
+  EXPECT_EQ(decoded_nasal(edge, options), (std::vector<std::string>{"sil", "m", "a", "sil"}));
+  options.m_bonus = options.bilabial_bonus;
+  EXPECT_EQ(decoded_nasal(edge, options), (std::vector<std::string>{"sil", "n", "a", "sil"}));
+}
+
 }  // namespace
 }  // namespace vocalip

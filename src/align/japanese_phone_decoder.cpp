@@ -26,7 +26,8 @@ JapanesePhoneSearch::JapanesePhoneSearch(const JapanesePhoneClasses& model, cons
           a == b ? INFINITY : options.entry_cost - options.language_weight * model.transitions[a * classes_ + b];
   for (size_t c = 0; c < classes_; ++c) {
     const PhoneInfo* info = phone_set(Language::Japanese).find(model.phones[c]);
-    if (info && info->group == "bilabial") bonus_[c] = options.bilabial_bonus;
+    if (info && info->group == "bilabial")
+      bonus_[c] = model.phones[c].starts_with("m") ? options.m_bonus : options.bilabial_bonus;
   }
 }
 

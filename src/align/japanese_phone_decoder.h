@@ -23,8 +23,13 @@ struct JapaneseDecoderOptions {
   double entry_cost = 0;
   int minimum_frames = 3;
   // nats a frame, added to the bilabial classes' scaled scores: the mouth must shut at a p/b/m, and the classes
-  // find too few of them in real speech (chosen on ja-speech; README "Japanese phone classes").
-  double bilabial_bonus = 1.25;
+  // find too few of them in real speech. m gets its own: it is mostly heard as n or N, nasals as it is, where b and p
+  // have a closure and a burst of their own. Chosen on ja-speech, each folder with the class table and confusions
+  // that left it out (offline vowel / r / shut at m/b/p; live vowel / shut): both 1.25 (as before) 61.7 % / 0.643 /
+  // 62.7 %, 55.1 % / 62.7 %; m 1.5, b/p 1 62.9 % / 0.654 / 71.6 %, 54.7 % / 67.2 % (kept); m 2, b/p 1 61.4 % / 0.641
+  // / 73.1 %; m 2.25, b/p 1.25 61.4 % / 0.634 / 82.1 %, 53.1 % / 79.1 %; m 3, b/p 1.5 56.5 % / 0.607 / 86.6 %.
+  double bilabial_bonus = 1;  // b and p
+  double m_bonus = 1.5;       // m (and my)
 };
 
 // The Viterbi search, a frame at a time.
