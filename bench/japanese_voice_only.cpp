@@ -9,7 +9,8 @@
 // ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure takes each folder's from a
 // table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`), and the lips expected under the
 // confusions of that table's recognition counted on the other folders (as scripts/train_phone_confusion.sh counts the
-// embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv).
+// embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv); the live stream's cepstral mean starts
+// from the other folders' utterances' (japanese_cepstral_mean_prior(), whose values the bench prints: all of them).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -42,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "align/acoustic_model.h"
 #include "align/aligner.h"
 #include "align/japanese_phone_decoder.h"
 #include "align/phone_posteriors.h"
@@ -207,6 +209,7 @@ struct Utterance {
   Timeline aligned;              // the transcript's forced alignment
   FramePosteriors posteriors;    // the English phone posteriors the Japanese classes read
   double posterior_seconds = 0;  // CPU to score them
+  std::vector<float> cepstral_mean;  // the mean its posteriors were normalised by
   std::string folder() const { return file.parent_path().filename().string(); }
 };
 
@@ -216,7 +219,21 @@ struct Utterance {
 struct FolderRecognition {
   JapanesePhoneClasses classes;
   PhoneConfusion confusion;
+  std::vector<float> cepstral_prior;  // the live stream's (japanese_cepstral_mean_prior's, from the other folders)
 };
+
+// The mean of the utterances' cepstral means, those of `left_out` excepted: japanese_cepstral_mean_prior's values.
+std::vector<float> cepstral_prior(const std::vector<Utterance>& utterances, const std::string& left_out = "") {
+  std::vector<float> sum(utterances[0].cepstral_mean.size(), 0.0f);
+  double n = 0;
+  for (const Utterance& u : utterances)
+    if (u.folder() != left_out) {
+      for (size_t i = 0; i < sum.size(); ++i) sum[i] += u.cepstral_mean[i];
+      n += 1;
+    }
+  for (float& s : sum) s = float(s / n);
+  return sum;
+}
 
 std::map<std::string, FolderRecognition> by_folder(const std::vector<Utterance>& utterances, const Settings& settings) {
   std::map<std::string, FolderRecognition> out;
@@ -231,6 +248,7 @@ std::map<std::string, FolderRecognition> by_folder(const std::vector<Utterance>&
         count_phone_confusion(decode_japanese_phones(v.posteriors, v.audio.duration(), f.classes, settings.decoder), v.aligned,
                               counts);
     f.confusion = phone_confusion_from_counts(counts);
+    f.cepstral_prior = cepstral_prior(utterances, u.folder());
   }
   return out;
 }
@@ -243,6 +261,7 @@ int run(const Settings& settings) {
   Aligner aligner;
   const UnitModel& model = default_model();
   PhonePosteriorScorer scorer;
+  align::AcousticModel acoustic(acoustic_model_directory({}));
   std::vector<Utterance> utterances;
   for (const std::filesystem::path& file : files) {
     Utterance u{file, load_audio(file)};
@@ -252,6 +271,12 @@ int run(const Settings& settings) {
     const std::clock_t start = std::clock();
     u.posteriors = scorer.score(u.audio);
     u.posterior_seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+    const Audio pcm =
+        u.audio.sample_rate == kAlignSampleRate ? u.audio : to_mono_resampled(u.audio.samples, 1, u.audio.sample_rate);
+    const std::vector<int> senone{0};  // any: only the mean is read
+    acoustic.score(
+        pcm.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
+    u.cepstral_mean = acoustic.cepstral_mean();
     utterances.push_back(std::move(u));
   }
   const std::map<std::string, FolderRecognition> folders =
@@ -272,6 +297,7 @@ int run(const Settings& settings) {
       StreamOptions stream;
       stream.japanese_classes = own ? &own->classes : &classes;
       stream.synthesis.confusion = own ? &own->confusion : nullptr;
+      stream.japanese_cepstral_prior = own ? &own->cepstral_prior : nullptr;
       stream.japanese_live_seam_seconds = settings.seam;
       scores[2] = score(u.aligned, reference, live(u.audio, model, stream, live_cost));
     }
@@ -287,6 +313,9 @@ int run(const Settings& settings) {
   print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all);
   std::printf("\nreal-time factor, one core (%.1f s of audio): posteriors and the class decoder %.4f\n", audio_seconds,
               classes_seconds / audio_seconds);
+  std::printf("cepstral mean of the utterances (japanese_cepstral_mean_prior):");
+  for (float m : cepstral_prior(utterances)) std::printf(" %.2f", m);
+  std::printf("\n");
   if (!settings.classes_only)
     std::printf("live stream (recognition and synthesis): %.4f s of CPU per second of audio, slowest 100 ms piece %.1f ms\n",
                 live_cost.seconds / audio_seconds, 1000 * live_cost.slowest_piece);

@@ -10,6 +10,7 @@
 
 #include "align/aligner.h"
 #include "align/japanese_phone_decoder.h"
+#include "align/live_phone_posteriors.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
 #include "align/streaming_japanese_decoder.h"
@@ -220,6 +221,44 @@ TEST(JapanesePhoneClasses, TheLiveMouthShutsAtTheBilabials) {
   for (size_t i = 0; i < speech.labels.segments.size(); ++i) bilabials += lip_group(speech.labels, i) == "bilabial";
   ASSERT_EQ(bilabials, 5u);                    // まいにち ぱん たべます えきまで: m, p, b, m, m
   EXPECT_GE(live_shut_bilabials(speech), 4u);  // measured 5 (3 at the seam of 0.05 s used before)
+}
+
+// The share of the 10 ms frames where two timelines have the same phone.
+double same_phone(const Timeline& a, const Timeline& b, double duration) {
+  size_t same = 0, frames = 0, i = 0, j = 0;
+  for (double t = 0.005; t < duration; t += 0.01, ++frames) {
+    while (i + 1 < a.segments.size() && a.segments[i].end <= t) ++i;
+    while (j + 1 < b.segments.size() && b.segments[j].end <= t) ++j;
+    same += a.segments[i].phone == b.segments[j].phone;
+  }
+  return frames ? double(same) / double(frames) : 0;
+}
+
+// The stream's running cepstral mean starts from Japanese speech's (japanese_cepstral_mean_prior), not the English
+// model's: its first seconds' posteriors are then nearer those `animate` scores with the whole recording's mean, and
+// the phones it commits are the offline decoder's on more frames.
+TEST(JapanesePhoneClasses, TheStreamCommitsTheOfflinePhones) {
+  if (!open_jtalk_available()) GTEST_SKIP() << "Open JTalk is not installed (scripts/setup.sh installs it)";
+  testing::TempDir dir;
+  double same = 0, seconds = 0;
+  for (const char* text : {"まいにち、ぱんをたべます。えきまであるいてごふんです。",
+                           "きょうは、いいてんきですね。まいにち、ぱんをたべます。えきまであるいてごふんです。"}) {
+    const Audio wav = load_audio(open_jtalk_speak(text, dir / "ja.wav").wav);
+    const Audio audio = to_mono_resampled(wav.samples, 1, wav.sample_rate);
+    std::vector<std::int16_t> pcm(audio.samples.size());
+    std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
+                   [](float x) { return std::int16_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767)); });
+    StreamOptions options;
+    options.recognised_language = Language::Japanese;
+    StreamingLipSync sync(default_model(), options);
+    for (size_t i = 0; i < pcm.size(); i += 1600) sync.push(std::span(pcm).subspan(i, std::min<size_t>(1600, pcm.size() - i)));
+    sync.finish();
+    const Timeline offline = decode_japanese_phones(PhonePosteriorScorer().score(audio), audio.duration());
+    same += same_phone(sync.timeline(), offline, audio.duration()) * audio.duration();
+    seconds += audio.duration();
+  }
+  std::printf("the stream's committed phones the offline decoder's on %.3f of the frames\n", same / seconds);
+  EXPECT_GE(same / seconds, 0.975);  // measured 0.983 (the English model's prior: 0.959)
 }
 
 // Quiet room noise (no speech) through what `animate --lang ja` runs: pauses only, so the mouth rests.

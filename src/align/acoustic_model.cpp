@@ -340,9 +340,14 @@ int AcousticModel::score(std::span<const float> samples, const std::function<con
   return frames;
 }
 
+std::vector<float> AcousticModel::cepstral_mean() const {
+  const cmn_t* cmn = pocketsphinx_->fcb->cmn_struct;
+  return std::vector<float>(cmn->cmn_mean, cmn->cmn_mean + cmn->veclen);
+}
+
 // Live scoring drives PocketSphinx's front end (fe) and feature computation (feat) one 10 ms cepstrum at a
 // time, so the running cepstral mean does not depend on how the audio is split into calls.
-void AcousticModel::start_live() {
+void AcousticModel::start_live(std::span<const float> cepstral_mean_prior) {
   auto& ps = *pocketsphinx_;
   if (!ps.cepstrum) ps.cepstrum = static_cast<mfcc_t**>(ckd_calloc_2d(1, size_t(fe_get_output_size(ps.fe)), sizeof(mfcc_t)));
   if (!ps.features) ps.features = feat_array_alloc(ps.fcb, kLiveFeatureFrames);
@@ -358,9 +363,12 @@ void AcousticModel::start_live() {
   cmn_t* cmn = ps.fcb->cmn_struct;
   if (int(ps.cepstral_mean_prior.size()) != cmn->veclen)
     throw Error("internal: the acoustic model's -cmninit has the wrong length");
+  if (!cepstral_mean_prior.empty() && int(cepstral_mean_prior.size()) != cmn->veclen)
+    throw Error("a cepstral mean prior needs " + std::to_string(cmn->veclen) + " values");
   for (int i = 0; i < cmn->veclen; ++i) {
-    cmn->cmn_mean[i] = ps.cepstral_mean_prior[size_t(i)];
-    cmn->sum[i] = ps.cepstral_mean_prior[size_t(i)] * kCepstralPriorFrames;
+    const float prior = cepstral_mean_prior.empty() ? ps.cepstral_mean_prior[size_t(i)] : cepstral_mean_prior[size_t(i)];
+    cmn->cmn_mean[i] = prior;
+    cmn->sum[i] = prior * kCepstralPriorFrames;
   }
   cmn->nframe = kCepstralPriorFrames;
   fe_start_stream(ps.fe);  // resets the front end's noise estimate, as score() does

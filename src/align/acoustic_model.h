@@ -74,6 +74,8 @@ class AcousticModel {
   // ones are meaningful, and they are relative to the best of them). Returns the number of frames.
   int score(std::span<const float> samples, const std::function<const std::vector<int>&()>& wanted,
             const std::function<void(const std::int16_t*)>& on_frame);
+  // The cepstral mean that the last score() normalised by (a live stream's prior: start_live).
+  std::vector<float> cepstral_mean() const;
 
   // Live scoring of one stream whose audio arrives in pieces (stream/). The features are those of PocketSphinx's
   // live decoder: the cepstral mean is a running estimate (there is no whole utterance to average over yet), so
@@ -82,7 +84,9 @@ class AcousticModel {
   // frame they complete: frame i once the audio reaches the end of frame i + 3's analysis window (the delta
   // features look 3 frames ahead); end_live() scores the frames the end of the audio completes. Returns the
   // number of frames scored by the call. The frames do not depend on how the samples are split into calls.
-  void start_live();
+  // cepstral_mean_prior: the mean the running one starts from (empty: the model's -cmninit); throws Error if it is
+  // not one value per cepstral coefficient.
+  void start_live(std::span<const float> cepstral_mean_prior = {});
   int feed_live(std::span<const std::int16_t> samples, const std::function<const std::vector<int>&()>& wanted,
                 const std::function<void(const std::int16_t*)>& on_frame);
   int end_live(const std::function<const std::vector<int>&()>& wanted, const std::function<void(const std::int16_t*)>& on_frame);

@@ -18,7 +18,11 @@ struct LivePhonePosteriors::Impl {
   size_t first_kept = 0;      // frames before it are forgotten (they may still be in values)
   size_t frames = 0;
   bool finished = false;
-  explicit Impl(const AlignerOptions& options) : model(acoustic_model_directory(options)), classes(model) { model.start_live(); }
+  std::vector<float> prior;  // empty: the model's
+  Impl(const AlignerOptions& options, std::vector<float> p)
+      : model(acoustic_model_directory(options)), classes(model), prior(std::move(p)) {
+    model.start_live(prior);
+  }
 
   void scored(const std::int16_t* costs) {
     classes.append_posteriors(costs, 1, values);
@@ -26,7 +30,8 @@ struct LivePhonePosteriors::Impl {
   }
 };
 
-LivePhonePosteriors::LivePhonePosteriors(const AlignerOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+LivePhonePosteriors::LivePhonePosteriors(const AlignerOptions& options, std::vector<float> cepstral_mean_prior)
+    : impl_(std::make_unique<Impl>(options, std::move(cepstral_mean_prior))) {}
 LivePhonePosteriors::~LivePhonePosteriors() = default;
 LivePhonePosteriors::LivePhonePosteriors(LivePhonePosteriors&&) noexcept = default;
 LivePhonePosteriors& LivePhonePosteriors::operator=(LivePhonePosteriors&&) noexcept = default;
@@ -85,7 +90,7 @@ FramePosteriors LivePhonePosteriors::score(const Audio& input) {
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
   Impl& s = *impl_;
-  s.model.start_live();
+  s.model.start_live(s.prior);
   s.values.clear();
   s.base = s.first_kept = s.frames = 0;
   s.finished = false;

@@ -22,7 +22,9 @@ namespace vocalip {
 
 class LivePhonePosteriors {
  public:
-  explicit LivePhonePosteriors(const AlignerOptions& options = {});  // loads the acoustic model; throws Error
+  // Loads the acoustic model; throws Error. cepstral_mean_prior: where the running cepstral mean starts
+  // (AcousticModel::start_live; empty: the model's own, measured on English).
+  explicit LivePhonePosteriors(const AlignerOptions& options = {}, std::vector<float> cepstral_mean_prior = {});
   ~LivePhonePosteriors();
   LivePhonePosteriors(LivePhonePosteriors&&) noexcept;
   LivePhonePosteriors& operator=(LivePhonePosteriors&&) noexcept;

@@ -19,8 +19,9 @@ struct StreamingJapaneseDecoder::Impl {
   std::vector<StartedPhone> committed;
   bool finished = false;
 
-  Impl(const AlignerOptions& options, const JapanesePhoneClasses& c, const JapaneseDecoderOptions& decoder)
-      : posteriors(options), classes(c), search(c, decoder), reach(size_t(japanese_class_reach(c))) {}
+  Impl(const AlignerOptions& options, const JapanesePhoneClasses& c, const JapaneseDecoderOptions& decoder,
+       std::vector<float> prior)
+      : posteriors(options, std::move(prior)), classes(c), search(c, decoder), reach(size_t(japanese_class_reach(c))) {}
 
   // Frame f's class scores from the posteriors so far: the window of rows its features read, the frames before the
   // stream's start or after the last scored one repeating the first or last, as japanese_class_features pads a
@@ -62,9 +63,15 @@ struct StreamingJapaneseDecoder::Impl {
   double provisional_until() const { return boundary(scored()); }
 };
 
+const std::vector<float>& japanese_cepstral_mean_prior() {
+  static const std::vector<float> prior = {46.06f, 6.46f,  3.71f,  5.25f,  0.44f,  4.61f, -2.48f,
+                                           -2.09f, -0.37f, -4.64f, -0.77f, -0.76f, -0.74f};
+  return prior;
+}
+
 StreamingJapaneseDecoder::StreamingJapaneseDecoder(const AlignerOptions& options, const JapanesePhoneClasses& classes,
-                                                   const JapaneseDecoderOptions& decoder)
-    : impl_(std::make_unique<Impl>(options, classes, decoder)) {}
+                                                   const JapaneseDecoderOptions& decoder, std::vector<float> cepstral_mean_prior)
+    : impl_(std::make_unique<Impl>(options, classes, decoder, std::move(cepstral_mean_prior))) {}
 StreamingJapaneseDecoder::~StreamingJapaneseDecoder() = default;
 
 void StreamingJapaneseDecoder::push(std::span<const std::int16_t> samples) {

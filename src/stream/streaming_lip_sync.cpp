@@ -32,6 +32,18 @@ double nominal_seconds(Language language, const std::string& phone) {
   return phone_set(language).at(phone).kind == PhoneKind::Vowel ? kNominalVowelSeconds : kNominalConsonantSeconds;
 }
 
+// Japanese without a transcript: the fast seam holds for the frames out within this of a bilabial of the window.
+constexpr double kBilabialSeamReachSeconds = 0.1;
+
+bool near_bilabial(const Timeline& timeline, double from, double to) {
+  const PhoneSet& phones = phone_set(timeline.language);
+  return std::any_of(timeline.segments.begin(), timeline.segments.end(), [&](const PhoneSegment& s) {
+    const PhoneInfo* info = phones.find(s.phone);
+    return info && info->group == "bilabial" && s.end > from - kBilabialSeamReachSeconds &&
+           s.start < to + kBilabialSeamReachSeconds;
+  });
+}
+
 bool has_vowel(const Timeline& timeline) {
   const PhoneSet& phones = phone_set(timeline.language);
   return std::any_of(timeline.segments.begin(), timeline.segments.end(),
@@ -48,7 +60,8 @@ void check(const StreamOptions& options) {
   if (!(options.history > 0 && options.history <= 60)) fail("stream history must be more than 0 and at most 60 s");
   if (!(options.live_recognition_history > 0 && options.live_recognition_history <= 60))
     fail("stream history without a transcript must be more than 0 and at most 60 s");
-  for (double seam : {options.seam_seconds, options.live_seam_seconds, options.japanese_live_seam_seconds})
+  for (double seam : {options.seam_seconds, options.live_seam_seconds, options.japanese_live_seam_seconds,
+                      options.japanese_live_open_seam_seconds})
     if (!(seam > 0 && seam <= 10)) fail("stream seam time must be more than 0 and at most 10 s");
   if (!(options.live_closure_threshold >= 0 && options.live_closure_threshold <= 1))
     fail("the live closure threshold must be within [0, 1]");
@@ -97,7 +110,9 @@ struct StreamingLipSync::Impl {
       }
     } else if (language == Language::Japanese) {
       phone_source = std::make_unique<StreamingJapaneseDecoder>(  // as `animate --lang ja`
-          options.aligner, options.japanese_classes ? *options.japanese_classes : default_japanese_phone_classes());
+          options.aligner, options.japanese_classes ? *options.japanese_classes : default_japanese_phone_classes(),
+          JapaneseDecoderOptions{},
+          options.japanese_cepstral_prior ? *options.japanese_cepstral_prior : japanese_cepstral_mean_prior());
     } else {
       regression = live_regression;
       if (regression->classes.empty()) throw Error("this build has no live lip regression for lips from the voice alone");
@@ -216,9 +231,12 @@ struct StreamingLipSync::Impl {
       const size_t i = k - first_frame;
       return k >= first_frame && i < lip.size() ? lip[i] : LipSample{};
     };
-    const double seam = !recognised                     ? options.seam_seconds
-                        : language == Language::English ? options.live_seam_seconds
-                                                        : options.japanese_live_seam_seconds;
+    double seam = !recognised                     ? options.seam_seconds
+                  : language == Language::English ? options.live_seam_seconds
+                                                  : options.japanese_live_seam_seconds;
+    if (recognised && language == Language::Japanese &&
+        !near_bilabial(timeline, frame_time(from) - shift, frame_time(to - 1) - shift))
+      seam = options.japanese_live_open_seam_seconds;
     const double decay = std::exp(-1 / (fps * seam));
     std::vector<double> weight_offset(targets.size(), 0.0);
     LipSample lip_offset;

@@ -28,8 +28,9 @@
 // "closed"; a closure that shapes the frames out is kept for the windows after (stream/kept_closures.h), so that a
 // closure found late still shuts the mouth. Each window holds live_recognition_history seconds before the frame.
 // Japanese: the Japanese phone classes decoded from the same live posteriors (align/streaming_japanese_decoder.h),
-// synthesised as they are found, each window's result taking over fast (japanese_live_seam_seconds) so that a
-// bilabial decoded late still shuts the mouth.
+// synthesised as they are found, each window's result taking over fast (japanese_live_seam_seconds) near a bilabial so
+// that one decoded late still shuts the mouth, slower elsewhere (japanese_live_open_seam_seconds); the running cepstral
+// mean starts from Japanese speech's (japanese_cepstral_mean_prior()).
 //
 // One object per stream; the unit model is shared and const (many streams may share one). No global state.
 #include <cstdint>
@@ -78,6 +79,14 @@ struct StreamOptions {
   // decoded with a class table that left it out: vowel / pooled r / shut at m/b/p: 0.05 s 55.8 % / 0.585 / 47.8 %;
   // 0.04 s 55.8 % / 0.583 / 55.2 %; 0.03 s 55.1 % / 0.578 / 62.7 %, as offline; 0.02 s 54.4 % / 0.571 / 62.7 %).
   double japanese_live_seam_seconds = 0.03;
+  // ... and that seam only near a bilabial of the window (within 0.1 s of the frames out); elsewhere this one, as slow
+  // as the vowels measure best (ja-speech as above, with the Japanese cepstral prior: vowel / r / shut at m/b/p 0.03 s
+  // everywhere 55.5 % / 0.582 / 64.2 %; 0.05 s away from the bilabials 56.2 % / 0.587 / 64.2 %; without the prior
+  // 55.1 % / 0.578 / 62.7 % -> 55.5 % / 0.582 / 62.7 %, 0.08 s 55.2 % / 0.580 / 61.2 %).
+  double japanese_live_open_seam_seconds = 0.05;
+  // Without a transcript, Japanese: the running cepstral mean's start (null: japanese_cepstral_mean_prior()); it must
+  // outlive the stream.
+  const std::vector<float>* japanese_cepstral_prior = nullptr;
   // Without a transcript, the s of phones before the frame that each window holds, instead of `history`: the
   // window's cost grows with its length, and the regressed lips need none of it (GRID validation, live height r
   // trajectory / shown at seam 0.05 s and threshold 0.3: 0.5 s 0.656 / 0.623, 1 s 0.655 / 0.623; with the expected
