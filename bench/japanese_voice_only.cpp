@@ -1,16 +1,19 @@
 // Japanese lip sync from the voice alone against the same with the transcript (issue 12): one table, one run.
 //
 //   japanese_voice_only [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR]
-//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--classes-only]
+//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--diagnose] [--classes-only]
 //
 // --classes and --decoder try another class table (offline and live) or decoder parameters (offline only), --seam
 // another seam for the live stream (StreamOptions::japanese_live_seam_seconds); --classes-only skips the other
-// methods. --classes-by-folder DIR: each utterance's classes, offline and live, from DIR/FOLDER.tsv, FOLDER the
-// ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure takes each folder's from a
-// table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`), and the lips expected under the
-// confusions of that table's recognition counted on the other folders (as scripts/train_phone_confusion.sh counts the
-// embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv); the live stream's cepstral mean starts
-// from the other folders' utterances' (japanese_cepstral_mean_prior(), whose values the bench prints: all of them).
+// methods; --diagnose adds where live loses against offline, the phones synthesised as decoded: offline, the live front
+// end's posteriors decoded offline (its running cepstral mean), the stream's committed phones synthesised offline
+// (its fixed-lag commits), beside the stream's own frames (its windows and seams) with the same synthesis. --classes-by-folder
+// DIR: each utterance's classes, offline and live, from DIR/FOLDER.tsv, FOLDER the ja-speech folder it is in (the embedded table
+// has learnt from ja-speech: a fair figure takes each folder's from a table that left that folder out, `train_ja_phone_classes
+// ... --leave-out FOLDER`), and the lips expected under the confusions of that table's recognition counted on the other folders
+// (as scripts/train_phone_confusion.sh counts the embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv);
+// the live stream's cepstral mean starts from the other folders' utterances' (japanese_cepstral_mean_prior(), whose values the
+// bench prints: all of them).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -46,8 +49,10 @@
 #include "align/acoustic_model.h"
 #include "align/aligner.h"
 #include "align/japanese_phone_decoder.h"
+#include "align/live_phone_posteriors.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "align/streaming_japanese_decoder.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "core/input_limits.h"
@@ -112,11 +117,20 @@ Estimate offline(const Timeline& timeline, const UnitModel& model, const PhoneCo
   return {std::move(result.weights), std::move(result.reproduction)};
 }
 
+// --diagnose: the phones synthesised as decoded, without the lips expected under the confusions (as the stream does).
+Estimate as_decoded(const Timeline& timeline, const UnitModel& model) {
+  SynthesisOptions options;
+  options.recognition_samples = 0;
+  SynthesisResult result = synthesize(timeline, model, options);
+  return {std::move(result.weights), std::move(result.reproduction)};
+}
+
 struct LiveCost {
   double seconds = 0, slowest_piece = 0;
 };
 
-Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options, LiveCost& cost) {
+// committed: if not null, the phones the stream committed.
+Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options, LiveCost& cost, Timeline* committed = nullptr) {
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
@@ -138,6 +152,7 @@ Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options,
   for (size_t i = 0; i < pcm.size(); i += kPiece)
     add(timed([&] { return sync.push(std::span(pcm).subspan(i, std::min(kPiece, pcm.size() - i))); }));
   add(timed([&] { return sync.finish(); }));
+  if (committed) *committed = sync.timeline();
   e.shown = reproduce_lips(e.weights, vowel_blend_targets(model));
   return e;
 }
@@ -199,6 +214,7 @@ struct Settings {
   std::filesystem::path classes_by_folder;
   JapaneseDecoderOptions decoder;
   bool classes_only = false;
+  bool diagnose = false;
   double seam = StreamOptions{}.japanese_live_seam_seconds;
 };
 
@@ -284,6 +300,7 @@ int run(const Settings& settings) {
   Scores all[kMethods];
   double audio_seconds = 0, classes_seconds = 0;
   LiveCost live_cost;
+  Scores steps[3];  // --diagnose
   std::printf(
       "| utterance | s | speech frames | vowel: en-us LM | ja classes | ja classes live | r: en-us LM | ja classes | ja classes "
       "live | m/b/p | closed: en-us LM | ja classes | ja classes live |\n");
@@ -299,7 +316,16 @@ int run(const Settings& settings) {
       stream.synthesis.confusion = own ? &own->confusion : nullptr;
       stream.japanese_cepstral_prior = own ? &own->cepstral_prior : nullptr;
       stream.japanese_live_seam_seconds = settings.seam;
-      scores[2] = score(u.aligned, reference, live(u.audio, model, stream, live_cost));
+      Timeline committed;
+      scores[2] = score(u.aligned, reference, live(u.audio, model, stream, live_cost, &committed));
+      if (settings.diagnose) {
+        const JapanesePhoneClasses& c = own ? own->classes : classes;
+        LivePhonePosteriors front_end({}, own ? own->cepstral_prior : japanese_cepstral_mean_prior());
+        const double d = u.audio.duration();
+        steps[0].add(score(u.aligned, reference, as_decoded(decode_japanese_phones(u.posteriors, d, c), model)));
+        steps[1].add(score(u.aligned, reference, as_decoded(decode_japanese_phones(front_end.score(u.audio), d, c), model)));
+        steps[2].add(score(u.aligned, reference, as_decoded(committed, model)));
+      }
     }
     const std::clock_t start = std::clock();
     const Timeline decoded =
@@ -316,6 +342,12 @@ int run(const Settings& settings) {
   std::printf("cepstral mean of the utterances (japanese_cepstral_mean_prior):");
   for (float m : cepstral_prior(utterances)) std::printf(" %.2f", m);
   std::printf("\n");
+  const char* step_names[3] = {"offline", "the live front end's posteriors, decoded offline",
+                               "the stream's committed phones, synthesised offline"};
+  for (int i = 0; settings.diagnose && i < 3; ++i)
+    std::printf("where live loses, the phones as decoded (no confusions): %s: vowel %s, r %s, closed %s\n", step_names[i],
+                percent(steps[i].vowel_agrees, steps[i].speech_frames).c_str(), fixed(steps[i].weights.r()).c_str(),
+                percent(steps[i].closed, steps[i].bilabials).c_str());
   if (!settings.classes_only)
     std::printf("live stream (recognition and synthesis): %.4f s of CPU per second of audio, slowest 100 ms piece %.1f ms\n",
                 live_cost.seconds / audio_seconds, 1000 * live_cost.slowest_piece);
@@ -342,12 +374,14 @@ int main(int argc, char** argv) {
           throw Error("--decoder takes SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]");
       } else if (std::strcmp(argv[i], "--seam") == 0 && i + 1 < argc) {
         settings.seam = std::atof(argv[++i]);
+      } else if (std::strcmp(argv[i], "--diagnose") == 0) {
+        settings.diagnose = true;
       } else if (std::strcmp(argv[i], "--classes-only") == 0) {
         settings.classes_only = true;
       } else {
         std::fprintf(stderr,
                      "usage: %s [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR] [--decoder "
-                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--classes-only]\n",
+                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL]] [--seam SECONDS] [--diagnose] [--classes-only]\n",
                      argv[0]);
         return 2;
       }
