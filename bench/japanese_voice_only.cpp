@@ -1,15 +1,19 @@
 // Japanese lip sync from the voice alone against the same with the transcript (issue 12): one table, one run.
 //
 //   japanese_voice_only [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR]
-//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]] [--seam SECONDS] [--classes-only]
+//                       [--decoder SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]] [--seam SECONDS] [--diagnose] [--classes-only]
 //
 // --classes and --decoder try another class table (offline and live) or decoder parameters (offline only), --seam
 // another seam for the live stream (StreamOptions::japanese_live_seam_seconds); --classes-only skips the other
-// methods. --classes-by-folder DIR: each utterance's classes, offline and live, from DIR/FOLDER.tsv, FOLDER the
-// ja-speech folder it is in (the embedded table has learnt from ja-speech: a fair figure takes each folder's from a
-// table that left that folder out, `train_ja_phone_classes ... --leave-out FOLDER`), and the lips expected under the
-// confusions of that table's recognition counted on the other folders (as scripts/train_phone_confusion.sh counts the
-// embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv).
+// methods; --diagnose adds where live loses against offline, the phones synthesised as decoded: offline, the live front
+// end's posteriors decoded offline (its running cepstral mean), the stream's committed phones synthesised offline
+// (its fixed-lag commits), beside the stream's own frames (its windows and seams) with the same synthesis. --classes-by-folder
+// DIR: each utterance's classes, offline and live, from DIR/FOLDER.tsv, FOLDER the ja-speech folder it is in (the embedded table
+// has learnt from ja-speech: a fair figure takes each folder's from a table that left that folder out, `train_ja_phone_classes
+// ... --leave-out FOLDER`), and the lips expected under the confusions of that table's recognition counted on the other folders
+// (as scripts/train_phone_confusion.sh counts the embedded table's on all of ja-speech for data/recognition/ja_confusion.tsv);
+// the live stream's cepstral mean starts from the other folders' utterances' (japanese_cepstral_mean_prior(), whose values the
+// bench prints: all of them).
 //
 // Over the real utterances of ../shared/data/ja-speech (every .flac with its .txt transcript, in the folders
 // below DIR): the reference is `vocalip animate AUDIO --text-file X.txt --lang ja` (forced alignment of the
@@ -42,10 +46,13 @@
 #include <string>
 #include <vector>
 
+#include "align/acoustic_model.h"
 #include "align/aligner.h"
 #include "align/japanese_phone_decoder.h"
+#include "align/live_phone_posteriors.h"
 #include "align/phone_posteriors.h"
 #include "align/phone_recognition.h"
+#include "align/streaming_japanese_decoder.h"
 #include "audio/audio.h"
 #include "core/error.h"
 #include "core/input_limits.h"
@@ -110,11 +117,20 @@ Estimate offline(const Timeline& timeline, const UnitModel& model, const PhoneCo
   return {std::move(result.weights), std::move(result.reproduction)};
 }
 
+// --diagnose: the phones synthesised as decoded, without the lips expected under the confusions (as the stream does).
+Estimate as_decoded(const Timeline& timeline, const UnitModel& model) {
+  SynthesisOptions options;
+  options.recognition_samples = 0;
+  SynthesisResult result = synthesize(timeline, model, options);
+  return {std::move(result.weights), std::move(result.reproduction)};
+}
+
 struct LiveCost {
   double seconds = 0, slowest_piece = 0;
 };
 
-Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options, LiveCost& cost) {
+// committed: if not null, the phones the stream committed.
+Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options, LiveCost& cost, Timeline* committed = nullptr) {
   std::vector<std::int16_t> pcm(audio.samples.size());
   std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
                  [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
@@ -136,6 +152,7 @@ Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options,
   for (size_t i = 0; i < pcm.size(); i += kPiece)
     add(timed([&] { return sync.push(std::span(pcm).subspan(i, std::min(kPiece, pcm.size() - i))); }));
   add(timed([&] { return sync.finish(); }));
+  if (committed) *committed = sync.timeline();
   e.shown = reproduce_lips(e.weights, vowel_blend_targets(model));
   return e;
 }
@@ -197,6 +214,7 @@ struct Settings {
   std::filesystem::path classes_by_folder;
   JapaneseDecoderOptions decoder;
   bool classes_only = false;
+  bool diagnose = false;
   double seam = StreamOptions{}.japanese_live_seam_seconds;
 };
 
@@ -207,6 +225,7 @@ struct Utterance {
   Timeline aligned;              // the transcript's forced alignment
   FramePosteriors posteriors;    // the English phone posteriors the Japanese classes read
   double posterior_seconds = 0;  // CPU to score them
+  std::vector<float> cepstral_mean;  // the mean its posteriors were normalised by
   std::string folder() const { return file.parent_path().filename().string(); }
 };
 
@@ -216,7 +235,21 @@ struct Utterance {
 struct FolderRecognition {
   JapanesePhoneClasses classes;
   PhoneConfusion confusion;
+  std::vector<float> cepstral_prior;  // the live stream's (japanese_cepstral_mean_prior's, from the other folders)
 };
+
+// The mean of the utterances' cepstral means, those of `left_out` excepted: japanese_cepstral_mean_prior's values.
+std::vector<float> cepstral_prior(const std::vector<Utterance>& utterances, const std::string& left_out = "") {
+  std::vector<float> sum(utterances[0].cepstral_mean.size(), 0.0f);
+  double n = 0;
+  for (const Utterance& u : utterances)
+    if (u.folder() != left_out) {
+      for (size_t i = 0; i < sum.size(); ++i) sum[i] += u.cepstral_mean[i];
+      n += 1;
+    }
+  for (float& s : sum) s = float(s / n);
+  return sum;
+}
 
 std::map<std::string, FolderRecognition> by_folder(const std::vector<Utterance>& utterances, const Settings& settings) {
   std::map<std::string, FolderRecognition> out;
@@ -231,6 +264,7 @@ std::map<std::string, FolderRecognition> by_folder(const std::vector<Utterance>&
         count_phone_confusion(decode_japanese_phones(v.posteriors, v.audio.duration(), f.classes, settings.decoder), v.aligned,
                               counts);
     f.confusion = phone_confusion_from_counts(counts);
+    f.cepstral_prior = cepstral_prior(utterances, u.folder());
   }
   return out;
 }
@@ -243,6 +277,7 @@ int run(const Settings& settings) {
   Aligner aligner;
   const UnitModel& model = default_model();
   PhonePosteriorScorer scorer;
+  align::AcousticModel acoustic(acoustic_model_directory({}));
   std::vector<Utterance> utterances;
   for (const std::filesystem::path& file : files) {
     Utterance u{file, load_audio(file)};
@@ -252,6 +287,12 @@ int run(const Settings& settings) {
     const std::clock_t start = std::clock();
     u.posteriors = scorer.score(u.audio);
     u.posterior_seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
+    const Audio pcm =
+        u.audio.sample_rate == kAlignSampleRate ? u.audio : to_mono_resampled(u.audio.samples, 1, u.audio.sample_rate);
+    const std::vector<int> senone{0};  // any: only the mean is read
+    acoustic.score(
+        pcm.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
+    u.cepstral_mean = acoustic.cepstral_mean();
     utterances.push_back(std::move(u));
   }
   const std::map<std::string, FolderRecognition> folders =
@@ -259,6 +300,7 @@ int run(const Settings& settings) {
   Scores all[kMethods];
   double audio_seconds = 0, classes_seconds = 0;
   LiveCost live_cost;
+  Scores steps[3];  // --diagnose
   std::printf(
       "| utterance | s | speech frames | vowel: en-us LM | ja classes | ja classes live | r: en-us LM | ja classes | ja classes "
       "live | m/b/p | closed: en-us LM | ja classes | ja classes live |\n");
@@ -272,8 +314,18 @@ int run(const Settings& settings) {
       StreamOptions stream;
       stream.japanese_classes = own ? &own->classes : &classes;
       stream.synthesis.confusion = own ? &own->confusion : nullptr;
+      stream.japanese_cepstral_prior = own ? &own->cepstral_prior : nullptr;
       stream.japanese_live_seam_seconds = settings.seam;
-      scores[2] = score(u.aligned, reference, live(u.audio, model, stream, live_cost));
+      Timeline committed;
+      scores[2] = score(u.aligned, reference, live(u.audio, model, stream, live_cost, &committed));
+      if (settings.diagnose) {
+        const JapanesePhoneClasses& c = own ? own->classes : classes;
+        LivePhonePosteriors front_end({}, own ? own->cepstral_prior : japanese_cepstral_mean_prior());
+        const double d = u.audio.duration();
+        steps[0].add(score(u.aligned, reference, as_decoded(decode_japanese_phones(u.posteriors, d, c), model)));
+        steps[1].add(score(u.aligned, reference, as_decoded(decode_japanese_phones(front_end.score(u.audio), d, c), model)));
+        steps[2].add(score(u.aligned, reference, as_decoded(committed, model)));
+      }
     }
     const std::clock_t start = std::clock();
     const Timeline decoded =
@@ -287,6 +339,15 @@ int run(const Settings& settings) {
   print_row("**all " + std::to_string(files.size()) + "**", audio_seconds, all);
   std::printf("\nreal-time factor, one core (%.1f s of audio): posteriors and the class decoder %.4f\n", audio_seconds,
               classes_seconds / audio_seconds);
+  std::printf("cepstral mean of the utterances (japanese_cepstral_mean_prior):");
+  for (float m : cepstral_prior(utterances)) std::printf(" %.2f", m);
+  std::printf("\n");
+  const char* step_names[3] = {"offline", "the live front end's posteriors, decoded offline",
+                               "the stream's committed phones, synthesised offline"};
+  for (int i = 0; settings.diagnose && i < 3; ++i)
+    std::printf("where live loses, the phones as decoded (no confusions): %s: vowel %s, r %s, closed %s\n", step_names[i],
+                percent(steps[i].vowel_agrees, steps[i].speech_frames).c_str(), fixed(steps[i].weights.r()).c_str(),
+                percent(steps[i].closed, steps[i].bilabials).c_str());
   if (!settings.classes_only)
     std::printf("live stream (recognition and synthesis): %.4f s of CPU per second of audio, slowest 100 ms piece %.1f ms\n",
                 live_cost.seconds / audio_seconds, 1000 * live_cost.slowest_piece);
@@ -313,12 +374,14 @@ int main(int argc, char** argv) {
           throw Error("--decoder takes SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]");
       } else if (std::strcmp(argv[i], "--seam") == 0 && i + 1 < argc) {
         settings.seam = std::atof(argv[++i]);
+      } else if (std::strcmp(argv[i], "--diagnose") == 0) {
+        settings.diagnose = true;
       } else if (std::strcmp(argv[i], "--classes-only") == 0) {
         settings.classes_only = true;
       } else {
         std::fprintf(stderr,
                      "usage: %s [--ja-speech DIR] [--classes FILE | --classes-by-folder DIR] [--decoder "
-                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]] [--seam SECONDS] [--classes-only]\n",
+                     "SCALE,WEIGHT,ENTRY,MINIMUM[,BILABIAL[,M]]] [--seam SECONDS] [--diagnose] [--classes-only]\n",
                      argv[0]);
         return 2;
       }
