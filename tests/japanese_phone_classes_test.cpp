@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "align/acoustic_model.h"
 #include "align/aligner.h"
 #include "align/japanese_phone_decoder.h"
 #include "align/live_phone_posteriors.h"
@@ -25,6 +26,7 @@
 #include "test_support.h"
 #include "text/japanese.h"
 #include "timing/open_jtalk.h"
+#include "training/japanese_speech.h"
 
 namespace vocalip {
 namespace {
@@ -340,6 +342,29 @@ TEST(JapanesePhoneClasses, ANasalNearlyAsLikeMAsNIsDecodedAsM) {
   EXPECT_EQ(decoded_nasal(edge, options), (std::vector<std::string>{"sil", "m", "a", "sil"}));
   options.m_bonus = options.bilabial_bonus;
   EXPECT_EQ(decoded_nasal(edge, options), (std::vector<std::string>{"sil", "n", "a", "sil"}));
+}
+
+// The live stream's starting cepstral mean (japanese_cepstral_mean_prior) is what it says: the mean of ja-speech's
+// utterances' cepstral means, as bench/japanese_voice_only computes and prints it, to the two decimals written.
+TEST(JapanesePhoneClasses, TheLiveCepstralPriorIsJaSpeechsMean) {
+  VOCALIP_REQUIRE_SHARED_DATA("ja-speech/commonvoice-ja-beatrice-trainer");
+  align::AcousticModel acoustic(acoustic_model_directory({}));
+  const std::vector<int> senone{0};  // any: only the mean is read
+  std::vector<double> sum;
+  const std::vector<std::filesystem::path> files = japanese_speech_files(shared_data() / "ja-speech");
+  ASSERT_FALSE(files.empty());
+  for (const std::filesystem::path& file : files) {
+    const Audio audio = load_audio(file);
+    const Audio pcm = audio.sample_rate == kAlignSampleRate ? audio : to_mono_resampled(audio.samples, 1, audio.sample_rate);
+    acoustic.score(
+        pcm.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
+    const std::vector<float> mean = acoustic.cepstral_mean();
+    sum.resize(mean.size(), 0.0);
+    for (size_t i = 0; i < mean.size(); ++i) sum[i] += mean[i];
+  }
+  const std::vector<float>& prior = japanese_cepstral_mean_prior();
+  ASSERT_EQ(prior.size(), sum.size());
+  for (size_t i = 0; i < prior.size(); ++i) EXPECT_NEAR(prior[i], sum[i] / double(files.size()), 0.005 + 1e-6) << "c" << i;
 }
 
 }  // namespace
