@@ -131,9 +131,7 @@ struct LiveCost {
 
 // committed: if not null, the phones the stream committed.
 Estimate live(const Audio& audio, const UnitModel& model, StreamOptions options, LiveCost& cost, Timeline* committed = nullptr) {
-  std::vector<std::int16_t> pcm(audio.samples.size());
-  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   options.recognised_language = Language::Japanese;
   StreamingLipSync sync(model, options);
   Estimate e{{options.synthesis.fps, sync.targets(), std::vector<std::vector<double>>(sync.targets().size())}, {}};
@@ -280,18 +278,14 @@ int run(const Settings& settings) {
   align::AcousticModel acoustic(acoustic_model_directory({}));
   std::vector<Utterance> utterances;
   for (const std::filesystem::path& file : files) {
-    Utterance u{file, load_audio(file)};
-    const std::string text =
-        limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
-    u.aligned = aligner.align(u.audio, front_end.read(text));
+    JapaneseSpeech speech = load_japanese_speech(file, front_end, aligner);
+    Utterance u{file, std::move(speech.audio), std::move(speech.aligned)};
     const std::clock_t start = std::clock();
     u.posteriors = scorer.score(u.audio);
     u.posterior_seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
-    const Audio pcm =
-        u.audio.sample_rate == kAlignSampleRate ? u.audio : to_mono_resampled(u.audio.samples, 1, u.audio.sample_rate);
     const std::vector<int> senone{0};  // any: only the mean is read
     acoustic.score(
-        pcm.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
+        u.audio.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
     u.cepstral_mean = acoustic.cepstral_mean();
     utterances.push_back(std::move(u));
   }

@@ -88,9 +88,7 @@ void measure(const Input& input, double lookahead, bool with_text, Aligner& alig
   const Timeline offline_timeline = aligner.align(input.audio, input.transcript);
   const SynthesisResult offline = synthesize(offline_timeline, model);
 
-  std::vector<std::int16_t> pcm(input.audio.samples.size());
-  std::transform(input.audio.samples.begin(), input.audio.samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  std::vector<std::int16_t> pcm = to_pcm16(input.audio.samples);
   StreamOptions options;
   options.lookahead = lookahead;
   const auto started = std::chrono::steady_clock::now();

@@ -285,7 +285,8 @@ int main(int argc, char** argv) {
     const auto ids = grid_speaker_utterances(grid, kGridMainSpeaker);
     for (size_t i = 0; static_cast<double>(pcm.size()) < minutes * 60 * kAlignSampleRate; i = (i + 1) % ids.size()) {
       const Audio audio = load_audio(grid / ids[i].speaker / "audio" / (ids[i].id + ".flac"));
-      for (float s : audio.samples) pcm.push_back(static_cast<std::int16_t>(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)));
+      const std::vector<std::int16_t> piece = to_pcm16(audio.samples);
+      pcm.insert(pcm.end(), piece.begin(), piece.end());
       words += ids[i].transcript + "\n";
     }
     const std::filesystem::path text =

@@ -64,9 +64,7 @@ LipRegression lip_regression_without(const std::map<std::string, LipRegressionSu
 Estimate from_live_stream(const std::filesystem::path& audio_file, const UnitModel& model, const SynthesisOptions& options,
                           double lookahead, StreamOptions stream_options, const Transcript* transcript) {
   const Audio audio = load_audio(audio_file);
-  std::vector<std::int16_t> pcm(audio.samples.size());
-  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   stream_options.lookahead = lookahead;
   stream_options.synthesis = options;
   StreamingLipSync sync =

@@ -152,9 +152,7 @@ TEST(JapanesePhoneClasses, TheLiveDecoderFindsTheVowelsWhateverThePieces) {
   testing::TempDir dir;
   const SynthesisedSpeech speech = open_jtalk_speak("まいにち、ぱんをたべます。えきまであるいてごふんです。", dir / "ja.wav");
   const Audio audio = load_audio(speech.wav);
-  std::vector<std::int16_t> pcm(audio.samples.size());
-  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                 [](float x) { return std::int16_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767)); });
+  std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   // Committing 200 ms behind as it goes; then without commits, in pieces of two sizes.
   Timeline timelines[3];
   for (int run = 0; run < 3; ++run) {
@@ -183,12 +181,9 @@ TEST(JapanesePhoneClasses, TheLiveDecoderFindsTheVowelsWhateverThePieces) {
 // Of Open JTalk's labelled m/b/p, how many the live stream without a transcript (`vocalip stream --lang ja`) shuts a
 // rig's mouth at: every vowel weight near 0 (the lips they show at most 0.05 high) within 40 ms of the phone, as
 // bench/japanese_voice_only counts them.
-size_t live_shut_bilabials(const SynthesisedSpeech& speech) {
-  const Audio audio = load_audio(speech.wav);
-  const Audio mono = to_mono_resampled(audio.samples, 1, audio.sample_rate);
-  std::vector<std::int16_t> pcm(mono.samples.size());
-  std::transform(mono.samples.begin(), mono.samples.end(), pcm.begin(),
-                 [](float x) { return std::int16_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767)); });
+// `vocalip stream --lang ja` without a transcript over 16 kHz audio in 100 ms pieces: its weights, and in *committed
+// the phones it committed.
+WeightTrack stream_japanese(const Audio& audio, Timeline* committed = nullptr) {
   StreamOptions options;
   options.recognised_language = Language::Japanese;
   StreamingLipSync sync(default_model(), options);
@@ -197,8 +192,17 @@ size_t live_shut_bilabials(const SynthesisedSpeech& speech) {
     for (const StreamFrame& f : frames)
       for (size_t n = 0; n < f.weights.size(); ++n) weights.weights[n].push_back(f.weights[n]);
   };
-  for (size_t i = 0; i < pcm.size(); i += 1600) add(sync.push(std::span(pcm).subspan(i, std::min<size_t>(1600, pcm.size() - i))));
+  const std::span<const float> samples(audio.samples);
+  for (size_t i = 0; i < samples.size(); i += 1600)
+    add(sync.push(samples.subspan(i, std::min<size_t>(1600, samples.size() - i))));
   add(sync.finish());
+  if (committed) *committed = sync.timeline();
+  return weights;
+}
+
+size_t live_shut_bilabials(const SynthesisedSpeech& speech) {
+  const Audio audio = load_audio(speech.wav);
+  const WeightTrack weights = stream_japanese(to_mono_resampled(audio.samples, 1, audio.sample_rate));
   const LipTrajectory shown = reproduce_lips(weights, vowel_blend_targets(default_model()));
   size_t shut = 0;
   for (size_t i = 0; i < speech.labels.segments.size(); ++i) {
@@ -247,16 +251,10 @@ TEST(JapanesePhoneClasses, TheStreamCommitsTheOfflinePhones) {
                            "きょうは、いいてんきですね。まいにち、ぱんをたべます。えきまであるいてごふんです。"}) {
     const Audio wav = load_audio(open_jtalk_speak(text, dir / "ja.wav").wav);
     const Audio audio = to_mono_resampled(wav.samples, 1, wav.sample_rate);
-    std::vector<std::int16_t> pcm(audio.samples.size());
-    std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                   [](float x) { return std::int16_t(std::lround(std::clamp(x, -1.0f, 1.0f) * 32767)); });
-    StreamOptions options;
-    options.recognised_language = Language::Japanese;
-    StreamingLipSync sync(default_model(), options);
-    for (size_t i = 0; i < pcm.size(); i += 1600) sync.push(std::span(pcm).subspan(i, std::min<size_t>(1600, pcm.size() - i)));
-    sync.finish();
+    Timeline streamed;
+    stream_japanese(audio, &streamed);
     const Timeline offline = decode_japanese_phones(PhonePosteriorScorer().score(audio), audio.duration());
-    same += same_phone(sync.timeline(), offline, audio.duration()) * audio.duration();
+    same += same_phone(streamed, offline, audio.duration()) * audio.duration();
     seconds += audio.duration();
   }
   std::printf("the stream's committed phones the offline decoder's on %.3f of the frames\n", same / seconds);
@@ -355,9 +353,8 @@ TEST(JapanesePhoneClasses, TheLiveCepstralPriorIsJaSpeechsMean) {
   ASSERT_FALSE(files.empty());
   for (const std::filesystem::path& file : files) {
     const Audio audio = load_audio(file);
-    const Audio pcm = audio.sample_rate == kAlignSampleRate ? audio : to_mono_resampled(audio.samples, 1, audio.sample_rate);
     acoustic.score(
-        pcm.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
+        audio.samples, [&]() -> const std::vector<int>& { return senone; }, [](const std::int16_t*) {});
     const std::vector<float> mean = acoustic.cepstral_mean();
     sum.resize(mean.size(), 0.0);
     for (size_t i = 0; i < mean.size(); ++i) sum[i] += mean[i];

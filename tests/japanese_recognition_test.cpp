@@ -92,9 +92,7 @@ TEST(JapaneseRecognition, SynthesisedJapaneseSpeechGivesJapanesePhones) {
 TEST(JapaneseRecognition, TheStreamWithoutTextGivesJapanesePhones) {
   testing::TempDir dir;
   const Audio audio = espeak_japanese(dir);
-  std::vector<std::int16_t> pcm(audio.samples.size());
-  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   StreamOptions options;
   options.recognised_language = Language::Japanese;
   StreamingLipSync sync(default_model(), options);

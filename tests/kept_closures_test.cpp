@@ -67,9 +67,7 @@ TEST(KeptClosures, WithoutTextTheStreamShutsTheMouthAtTheBilabialsOfSpeech) {
     if (id.speaker != "s26") continue;
     const Audio audio = load_audio(grid / id.speaker / "audio" / (id.id + ".flac"));
     const Timeline aligned = aligner.align(audio, grid_transcript(id.transcript));
-    std::vector<std::int16_t> pcm(audio.samples.size());
-    std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                   [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+    std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
     StreamOptions options;
     options.synthesis.fps = 100;
     StreamingLipSync sync(default_model(), options);

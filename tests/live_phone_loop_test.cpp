@@ -19,13 +19,6 @@
 namespace vocalip {
 namespace {
 
-std::vector<std::int16_t> to_pcm(const std::vector<float>& samples) {
-  std::vector<std::int16_t> pcm(samples.size());
-  std::transform(samples.begin(), samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
-  return pcm;
-}
-
 Audio grid_held_out(size_t which) {
   const auto grid = testing::shared_data() / "grid";
   const GridUtteranceId id = grid_utterances(grid, GridSplit::ValidationSentences).at(which);
@@ -35,7 +28,7 @@ Audio grid_held_out(size_t which) {
 Audio example() { return load_audio(std::filesystem::path(VOCALIP_BUILD_DIR) / "examples/hello.wav"); }
 
 TEST(LivePhonePosteriors, DoNotDependOnThePiecesAndAreWhatScoreGives) {
-  const std::vector<std::int16_t> pcm = to_pcm(example().samples);
+  const std::vector<std::int16_t> pcm = to_pcm16(example().samples);
   LivePhonePosteriors whole;
   const FramePosteriors scored = whole.score(example());
   ASSERT_GT(scored.frames(), 50u);
@@ -57,7 +50,7 @@ TEST(LivePhonePosteriors, DoNotDependOnThePiecesAndAreWhatScoreGives) {
 // The newest frame scored lies kLivePosteriorLagSeconds or more behind the audio fed, and no more than a frame
 // further: the lag the live regression's taps are worked out from.
 TEST(LivePhonePosteriors, LagTheAudioByTheFrontEndsDelay) {
-  const std::vector<std::int16_t> pcm = to_pcm(example().samples);
+  const std::vector<std::int16_t> pcm = to_pcm16(example().samples);
   LivePhonePosteriors live;
   size_t fed = 0;
   double least = INFINITY, most = 0;
@@ -81,7 +74,7 @@ TEST(LiveLipRegression, ReachesAheadNoFurtherThanAStreamsPosteriorsAtTheDecision
   ASSERT_FALSE(regression.classes.empty());
   const int ahead = *std::max_element(regression.taps.begin(), regression.taps.end()) + regression.tap_frames / 2;
   EXPECT_EQ(ahead, kLiveRegressionAheadFrames + kRegressionStepFrames / 2);
-  const std::vector<std::int16_t> pcm = to_pcm(example().samples);
+  const std::vector<std::int16_t> pcm = to_pcm16(example().samples);
   for (double fps : {25.0, 30.0, 60.0}) {
     LivePhonePosteriors live;
     size_t fed = 0;
@@ -101,7 +94,7 @@ TEST(LiveLipRegression, ReachesAheadNoFurtherThanAStreamsPosteriorsAtTheDecision
 // Without commits before the end, the live loop's phones are the offline loop's over the same posteriors.
 TEST(LivePhoneLoop, IsTheOfflineLoopWhenNothingIsCommittedEarly) {
   const Audio audio = example();
-  const std::vector<std::int16_t> pcm = to_pcm(audio.samples);
+  const std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   LivePhoneLoop loop;
   for (size_t i = 0; i < pcm.size(); i += 1600) loop.push(std::span(pcm).subspan(i, std::min<size_t>(1600, pcm.size() - i)));
   loop.finish();
@@ -120,7 +113,7 @@ TEST(LivePhoneLoop, IsTheOfflineLoopWhenNothingIsCommittedEarly) {
 TEST(LivePhoneLoop, CommitsAtAFixedLagAndNeverChangesWhatItCommitted) {
   VOCALIP_REQUIRE_SHARED_DATA("grid");
   const Audio audio = grid_held_out(3);
-  const std::vector<std::int16_t> pcm = to_pcm(audio.samples);
+  const std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   auto run = [&](size_t piece, std::vector<PhoneSegment>* first_commits) {  // first_commits: those to 1 s
     LivePhoneLoop loop;
     for (size_t i = 0; i < pcm.size(); i += piece) {

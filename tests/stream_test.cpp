@@ -33,20 +33,13 @@ struct Utterance {
   double duration = 0;
 };
 
-std::vector<std::int16_t> to_pcm(const std::vector<float>& samples) {
-  std::vector<std::int16_t> pcm(samples.size());
-  std::transform(samples.begin(), samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
-  return pcm;
-}
-
 // A held-out GRID s1 sentence (validation split: never trained on).
 Utterance grid_held_out(size_t which) {
   const auto grid = shared_data() / "grid";
   const std::vector<GridUtteranceId> ids = grid_utterances(grid, GridSplit::ValidationSentences);
   const GridUtteranceId& id = ids.at(which);
   const Audio audio = load_audio(grid / id.speaker / "audio" / (id.id + ".flac"));
-  return {to_pcm(audio.samples), grid_transcript(id.transcript), audio.duration()};
+  return {to_pcm16(audio.samples), grid_transcript(id.transcript), audio.duration()};
 }
 
 // Every frame of the stream, the audio pushed in pieces of `chunk` samples, then finished.
@@ -180,7 +173,7 @@ TEST(Stream, TheFirstWordStartsWhereTheVoiceDoesNotWithTheStream) {
   for (const GridUtteranceId& id : grid_utterances(grid, GridSplit::Training)) {
     if (id.speaker == kGridMainSpeaker || id.transcript.rfind("b", 0) != 0) continue;
     const Audio audio = load_audio(grid / id.speaker / "audio" / (id.id + ".flac"));
-    const Utterance u{to_pcm(audio.samples), grid_transcript(id.transcript), audio.duration()};
+    const Utterance u{to_pcm16(audio.samples), grid_transcript(id.transcript), audio.duration()};
     const Timeline offline = aligner.align(as_audio(u.pcm), u.transcript);
     if (offline.segments.front().phone != kPause || offline.segments.front().end < 0.4) continue;
     StreamingLipSync sync(default_model(), u.transcript);
@@ -371,7 +364,7 @@ TEST(StreamCli, PipedPcmGivesTheLibrarysFramesAsJsonLinesAndCsv) {
   VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009.wav");
   const std::string text = "He turned sharply, and faced Gregson across the table.";
   const Audio audio = load_audio(shared_data() / "cmu-arctic" / "arctic_a0009.wav");
-  const Utterance u{to_pcm(audio.samples), EnglishFrontEnd().read(text), audio.duration()};
+  const Utterance u{to_pcm16(audio.samples), EnglishFrontEnd().read(text), audio.duration()};
   const std::vector<StreamFrame> expected = stream(u, 4096);
   testing::TempDir dir;
   testing::write_file(dir / "a0009.pcm", s16le(u.pcm));
@@ -401,7 +394,7 @@ TEST(StreamCli, WithoutTextRecognisesPhones) {
   VOCALIP_REQUIRE_SHARED_DATA("cmu-arctic/arctic_a0009.wav");
   const Audio audio = load_audio(shared_data() / "cmu-arctic" / "arctic_a0009.wav");
   testing::TempDir dir;
-  testing::write_file(dir / "a0009.pcm", s16le(to_pcm(audio.samples)));
+  testing::write_file(dir / "a0009.pcm", s16le(to_pcm16(audio.samples)));
   const auto result = run_stream_cli(dir / "a0009.pcm", "--fps 25");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err, "");  // PocketSphinx's log (its configuration) stays off the terminal

@@ -38,7 +38,6 @@
 #include "align/phone_posteriors.h"
 #include "audio/audio.h"
 #include "core/error.h"
-#include "core/input_limits.h"
 #include "core/tsv.h"
 #include "text/japanese.h"
 #include "timing/open_jtalk.h"
@@ -178,14 +177,8 @@ size_t add_real(const std::filesystem::path& dir, const std::string& leave_out, 
   JapaneseFrontEnd front_end;
   Aligner aligner;
   for (const std::filesystem::path& file : files) {
-    try {
-      const Audio audio = load_audio(file);
-      const std::string text =
-          limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
-      sums.add(scorer.score(audio), aligner.align(audio, front_end.read(text)), weight, false);
-    } catch (const Error& e) {
-      throw Error(file.string() + ": " + e.what());
-    }
+    const JapaneseSpeech speech = load_japanese_speech(file, front_end, aligner);
+    sums.add(scorer.score(speech.audio), speech.aligned, weight, false);
   }
   return files.size();
 }

@@ -16,7 +16,6 @@
 #include "align/voice_only_phones.h"
 #include "audio/audio.h"
 #include "core/error.h"
-#include "core/input_limits.h"
 #include "text/japanese.h"
 #include "training/grid_training.h"
 #include "training/japanese_speech.h"
@@ -48,15 +47,9 @@ size_t count_japanese(const std::filesystem::path& dir, PhoneConfusionCounts& co
   Aligner aligner;
   PhonePosteriorScorer scorer;
   for (const std::filesystem::path& file : files) {
-    try {
-      const Audio audio = load_audio(file);
-      const std::string text =
-          limits::read_limited_file(std::filesystem::path(file).replace_extension(".txt"), limits::kTranscriptBytes, "text file");
-      count_phone_confusion(voice_only_phones(audio, Language::Japanese, false, {}, &scorer).timeline,
-                            aligner.align(audio, front_end.read(text)), counts);
-    } catch (const Error& e) {
-      throw Error(file.string() + ": " + e.what());
-    }
+    const JapaneseSpeech speech = load_japanese_speech(file, front_end, aligner);
+    count_phone_confusion(voice_only_phones(speech.audio, Language::Japanese, false, {}, &scorer).timeline, speech.aligned,
+                          counts);
   }
   return files.size();
 }

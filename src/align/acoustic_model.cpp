@@ -303,9 +303,7 @@ void AcousticModel::score_frame(const float* const* feature, const std::function
 
 int AcousticModel::score(std::span<const float> samples, const std::function<const std::vector<int>&()>& wanted,
                          const std::function<void(const std::int16_t*)>& on_frame) {
-  std::vector<int16> pcm(samples.size());
-  std::transform(samples.begin(), samples.end(), pcm.begin(),
-                 [](float s) { return int16(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  std::vector<int16> pcm = to_pcm16(samples);
   auto& ps = *pocketsphinx_;
   // As PocketSphinx's acmod does for a whole utterance (acmod_process_full_raw), every stretch a stream of its
   // own, as ps_decode_raw() makes each file: fe_start_stream() resets the front end's noise estimate

@@ -6,6 +6,7 @@
 
 #include "align/acoustic_model.h"
 #include "align/phone_classes.h"
+#include "audio/audio.h"
 #include "core/error.h"
 
 namespace vocalip {
@@ -86,9 +87,7 @@ FramePosteriors LivePhonePosteriors::score(const Audio& input) {
   if (input.sample_rate != kAlignSampleRate && !input.samples.empty())
     resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
   const Audio& audio = resampled ? *resampled : input;
-  std::vector<std::int16_t> pcm(audio.samples.size());
-  std::transform(audio.samples.begin(), audio.samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  const std::vector<std::int16_t> pcm = to_pcm16(audio.samples);
   Impl& s = *impl_;
   s.model.start_live(s.prior);
   s.values.clear();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "align/streaming_recogniser.h"
+#include "audio/audio.h"
 #include "core/error.h"
 
 namespace vocalip {
@@ -54,13 +55,9 @@ Timeline recognise_phones(const Audio& input, const AlignerOptions& options, con
   // forced alignment on 81.8 % of frames so, 80.8 % fixed at the edge; more lag changes nothing).
   constexpr size_t kPiece = kAlignSampleRate;
   constexpr double kDecisionLagSeconds = 1.0;
-  std::vector<std::int16_t> pcm;
   for (size_t start = 0; start < audio.samples.size(); start += kPiece) {
     const size_t end = std::min(audio.samples.size(), start + kPiece);
-    pcm.resize(end - start);
-    for (size_t i = start; i < end; ++i)
-      pcm[i - start] = std::int16_t(std::lround(std::clamp(audio.samples[i], -1.0f, 1.0f) * 32767));
-    recogniser.push(pcm);
+    recogniser.push(to_pcm16(std::span(audio.samples).subspan(start, end - start)));
     recogniser.commit(recogniser.scored_until() - kDecisionLagSeconds);
     if (progress) progress(double(end) / double(audio.samples.size()) * 0.99);
   }

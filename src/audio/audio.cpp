@@ -208,4 +208,11 @@ Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int
   return audio;
 }
 
+std::vector<std::int16_t> to_pcm16(std::span<const float> samples) {
+  std::vector<std::int16_t> out(samples.size());
+  std::transform(samples.begin(), samples.end(), out.begin(),
+                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
+  return out;
+}
+
 }  // namespace vocalip

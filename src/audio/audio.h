@@ -1,7 +1,9 @@
 #pragma once
 // Audio input: any file libsndfile reads (WAV, FLAC, OGG, ...), any rate and channel count, converted to
 // 16 kHz mono float samples for alignment.
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 namespace vocalip {
@@ -30,5 +32,8 @@ bool is_silent(const Audio& audio);
 // Throws Error for channels < 1, rates < 1, or a sample count that is not whole frames.
 Audio to_mono_resampled(const std::vector<float>& interleaved, int channels, int sample_rate,
                         int target_rate = kAlignSampleRate);
+
+// Samples in [-1, 1] as 16-bit PCM, what PocketSphinx's front end and the live stream take: clamped, then rounded.
+std::vector<std::int16_t> to_pcm16(std::span<const float> samples);
 
 }  // namespace vocalip

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/utf8.h"
 #include "labels/label_formats.h"
 
 namespace vocalip::label_detail {
@@ -20,24 +21,6 @@ namespace {
 constexpr std::array<std::string_view, 8> kPhoneTierNames = {"phones",   "phone",    "phonetic", "phoneme",
                                                              "phonemes", "segments", "segment",  "mau"};
 constexpr std::array<std::string_view, 4> kWordTierNames = {"words", "word", "ort", "orthography"};
-
-void append_utf8(std::string& out, char32_t code) {
-  if (code < 0x80) {
-    out += char(code);
-  } else if (code < 0x800) {
-    out += char(0xC0 | (code >> 6));
-    out += char(0x80 | (code & 0x3F));
-  } else if (code < 0x10000) {
-    out += char(0xE0 | (code >> 12));
-    out += char(0x80 | ((code >> 6) & 0x3F));
-    out += char(0x80 | (code & 0x3F));
-  } else {
-    out += char(0xF0 | (code >> 18));
-    out += char(0x80 | ((code >> 12) & 0x3F));
-    out += char(0x80 | ((code >> 6) & 0x3F));
-    out += char(0x80 | (code & 0x3F));
-  }
-}
 
 // Praat writes UTF-16 (with a byte order mark) whenever a label is not plain ASCII.
 std::string utf16_to_utf8(std::string_view bytes, bool big_endian) {

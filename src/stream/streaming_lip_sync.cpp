@@ -8,6 +8,7 @@
 #include "align/live_phone_posteriors.h"
 #include "align/streaming_aligner.h"
 #include "align/streaming_japanese_decoder.h"
+#include "audio/audio.h"
 #include "core/error.h"
 #include "phones/phone_set.h"
 #include "stream/kept_closures.h"
@@ -231,12 +232,11 @@ struct StreamingLipSync::Impl {
       const size_t i = k - first_frame;
       return k >= first_frame && i < lip.size() ? lip[i] : LipSample{};
     };
-    double seam = !recognised                     ? options.seam_seconds
-                  : language == Language::English ? options.live_seam_seconds
-                                                  : options.japanese_live_seam_seconds;
-    if (recognised && language == Language::Japanese &&
-        !near_bilabial(timeline, frame_time(from) - shift, frame_time(to - 1) - shift))
-      seam = options.japanese_live_open_seam_seconds;
+    const double seam = !recognised                     ? options.seam_seconds
+                        : language == Language::English ? options.live_seam_seconds
+                        : near_bilabial(timeline, frame_time(from) - shift, frame_time(to - 1) - shift)
+                            ? options.japanese_live_seam_seconds
+                            : options.japanese_live_open_seam_seconds;
     const double decay = std::exp(-1 / (fps * seam));
     std::vector<double> weight_offset(targets.size(), 0.0);
     LipSample lip_offset;
@@ -325,12 +325,7 @@ const std::vector<std::string>& StreamingLipSync::targets() const { return impl_
 
 std::vector<StreamFrame> StreamingLipSync::push(std::span<const std::int16_t> samples) { return impl_->push(samples); }
 
-std::vector<StreamFrame> StreamingLipSync::push(std::span<const float> samples) {
-  std::vector<std::int16_t> pcm(samples.size());
-  std::transform(samples.begin(), samples.end(), pcm.begin(),
-                 [](float s) { return std::int16_t(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767)); });
-  return impl_->push(pcm);
-}
+std::vector<StreamFrame> StreamingLipSync::push(std::span<const float> samples) { return impl_->push(to_pcm16(samples)); }
 
 std::vector<StreamFrame> StreamingLipSync::finish() { return impl_->finish(); }
 

@@ -8,6 +8,7 @@
 #include "core/embedded_data.h"
 #include "core/error.h"
 #include "core/tsv.h"
+#include "core/utf8.h"
 #include "text/english_numbers.h"
 
 namespace vocalip {
@@ -39,24 +40,6 @@ CodePoint decode(std::string_view s, size_t i) {
   if ((c >> 3) == 0x1E && continues(3))
     return {char32_t((c & 0x07) << 18 | (byte(1) & 0x3F) << 12 | (byte(2) & 0x3F) << 6 | (byte(3) & 0x3F)), 4};
   return {0xFFFD, 1};
-}
-
-void append_utf8(char32_t c, std::string& out) {
-  if (c < 0x80) {
-    out += char(c);
-  } else if (c < 0x800) {
-    out += char(0xC0 | c >> 6);
-    out += char(0x80 | (c & 0x3F));
-  } else if (c < 0x10000) {
-    out += char(0xE0 | c >> 12);
-    out += char(0x80 | (c >> 6 & 0x3F));
-    out += char(0x80 | (c & 0x3F));
-  } else {
-    out += char(0xF0 | c >> 18);
-    out += char(0x80 | (c >> 12 & 0x3F));
-    out += char(0x80 | (c >> 6 & 0x3F));
-    out += char(0x80 | (c & 0x3F));
-  }
 }
 
 bool is_ascii_letter(char32_t c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
@@ -94,7 +77,7 @@ std::string lower_case(std::string_view s) {
   std::string out;
   for (size_t i = 0; i < s.size();) {
     CodePoint cp = decode(s, i);
-    append_utf8(to_lower(cp.value), out);
+    append_utf8(out, to_lower(cp.value));
     i += cp.length;
   }
   return out;

@@ -15,6 +15,7 @@
 #include "core/input_limits.h"
 #include "core/shared_library.h"
 #include "core/tsv.h"
+#include "core/utf8.h"
 #include "text/kana.h"
 
 namespace vocalip {

@@ -9,10 +9,6 @@
 
 namespace vocalip {
 
-// UTF-8 <-> code points; a stray byte decodes as U+FFFD.
-std::u32string decode_utf8(std::string_view text);
-std::string encode_utf8(std::u32string_view text);
-
 // Katakana or hiragana -> phonemes (a i u e o, long vowels a: ..., N, cl, ky ...), by the table
 // data/text/kana_phonemes.tsv. ー lengthens the previous vowel; ’ devoices it. Throws Error on a
 // character that is not kana.
