@@ -512,10 +512,11 @@ int main(int argc, char** argv) {
     };
 
     SynthesisOptions first_instance = ours, least_energy = ours, gradient_descent = ours, no_enforcement = ours,
-                     vowels_only = ours;
+                     vowels_only = ours, coming_vowel_only = ours;
     least_energy.motion.selection_temperature = 0;
     gradient_descent.motion.solver = ScaleSolver::GradientDescent;
     vowels_only.blend.coarticulate_consonants = false;
+    coming_vowel_only.blend.consonant_targets = {};
     first_instance.motion.selection = UnitSelection::FirstInstance;
     no_enforcement.motion.enforce_bilabial_closure = false, no_enforcement.blend.close_bilabials = false;
     std::vector<Method> methods = {
@@ -533,6 +534,8 @@ int main(int argc, char** argv) {
          [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, no_enforcement); }},
         {"ablation: Gaussians in vowels only",
          [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, vowels_only); }},
+        {"ablation: consonants show the coming vowel alone (not i and u too)",
+         [&](const Timeline& t, const UnitModel& m) { return with_voice(t, m, coming_vowel_only); }},
     };
     // --voice-only: the same utterances from their audio alone (GRID's <speaker>/audio/<id>.flac; the grid-eval and
     // adaptation sets keep theirs in their videos and are left out). Closure is still at the transcript's p/b/m.

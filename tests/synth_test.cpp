@@ -271,9 +271,10 @@ TEST(BlendWeights, ConsonantsBetweenVowelsKeepTheMouthOpen) {
     const double open = t < 0.3 || t > 0.95 ? 0.0 : 1.0;
     x.samples.push_back({0.2 * open, 0.8 * open});
   }
-  BlendOptions without;
+  BlendOptions with, without;
+  with.consonant_targets = {};
   without.coarticulate_consonants = false;
-  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.4);
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.4, with);
   const LipTrajectory shown = reproduce_lips(fit.weights, targets);
   const LipTrajectory without_them = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.4, without).weights, targets);
   EXPECT_GT(shown.at(0.62).height, 0.72);  // of 0.8, in the middle of the consonants
@@ -283,6 +284,32 @@ TEST(BlendWeights, ConsonantsBetweenVowelsKeepTheMouthOpen) {
   for (const GaussianComponent& g : fit.components) in_consonants += g.centre > 0.4 && g.centre < 0.85;
   EXPECT_EQ(in_consonants, 1u);
   for (double w : fit.weights.weights[1]) EXPECT_EQ(w, 0.0);
+}
+
+TEST(BlendWeights, ConsonantsSpreadTheLipsWithTheSpreadShape) {
+  // Between two a's the lips spread through "s t" (as wide as "i", half as open as "a"): the coming vowel's target
+  // alone cannot show that width; the run's Gaussian of "i" (BlendOptions::consonant_targets) does, and its weight
+  // stays off the vowels.
+  const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"i", {0.6, 0.3}, {"i"}}, {"u", {-0.4, 0.2}, {"u"}}};
+  const std::vector<BlendSegment> segments = {
+      {0, 0.3, "sil"}, {0.3, 0.45, "a"}, {0.45, 0.65, "coronal"}, {0.65, 0.8, "a"}, {0.8, 1.2, "sil"}};
+  LipTrajectory x{0, kLipMotionRate, {}};
+  for (int k = 0; k <= 120; ++k) {
+    const double t = k / kLipMotionRate;
+    const bool vowel = (t >= 0.3 && t < 0.45) || (t >= 0.65 && t <= 0.8);
+    x.samples.push_back(vowel ? LipSample{0.2, 0.8} : t >= 0.45 && t < 0.65 ? LipSample{0.6, 0.3} : LipSample{0, 0});
+  }
+  BlendOptions coming_vowel_only;
+  coming_vowel_only.consonant_targets = {};
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.2);
+  const LipTrajectory shown = reproduce_lips(fit.weights, targets);
+  const LipTrajectory vowel_only =
+      reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.2, coming_vowel_only).weights, targets);
+  EXPECT_GT(shown.at(0.55).width, 0.45);       // of 0.6
+  EXPECT_LT(vowel_only.at(0.55).width, 0.25);  // an "a" as wide is twice as open
+  EXPECT_GT(fit.weights.weights[1][55], 0.7);
+  for (int frame : {37, 72}) EXPECT_GT(fit.weights.weights[0][frame], 3 * fit.weights.weights[1][frame]);  // vowels show "a"
+  for (double w : fit.weights.weights[2]) EXPECT_LT(w, 0.1);  // nothing here is rounded
 }
 
 TEST(BlendWeights, ATargetWithoutAShapeGetsNoGaussians) {

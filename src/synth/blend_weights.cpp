@@ -161,8 +161,15 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
       size_t last = i;
       while (last + 1 < segments.size() && between_vowels(segments[last + 1], targets)) ++last;
       if (const long n = coarticulated_target(segments, targets, i, last); n >= 0) {
-        const double end = segments[last].end;
-        add(window, static_cast<size_t>(n), s.start, end, (s.start + end) / 2, std::max(options.min_sigma, (end - s.start) / 2));
+        const double end = segments[last].end, centre = (s.start + end) / 2;
+        const double sigma = std::max(options.min_sigma, (end - s.start) / 2);
+        add(window, static_cast<size_t>(n), s.start, end, centre, sigma);
+        const bool between_two = i > 0 && last + 1 < segments.size() && target_index(targets, segments[i - 1].group) >= 0 &&
+                                 target_index(targets, segments[last + 1].group) >= 0;
+        for (const std::string& name : between_two ? options.consonant_targets : std::vector<std::string>{})
+          if (const long o = target_index(targets, name);
+              o >= 0 && o != n && dot(targets[static_cast<size_t>(o)].shape, targets[static_cast<size_t>(o)].shape) > 0)
+            add(window, static_cast<size_t>(o), s.start, end, centre, sigma);
       }
       i = last;
       continue;

@@ -42,8 +42,11 @@ struct BlendOptions {
   double loss_scale = 0.05;  // soft-L1 knee, model units: errors beyond it count linearly
   // Of width errors in the loss, relative to height errors. The vowel targets span only a few directions of
   // (width, height), so much of the trajectory's width cannot be shown; weighting it fully bends the heights
-  // towards width errors the rig cannot fix anyway (development, with the consonants' Gaussians: shown
-  // height r 0.805 at 0.1, 0.804 at 0.25, 0.807 at 0.5, 0.805 at 1; width r 0.352, 0.375, 0.392, 0.393).
+  // towards width errors the rig cannot fix anyway (s1 development, with the consonants' Gaussians: shown
+  // height r 0.805 at 0.1, 0.804 at 0.25, 0.807 at 0.5, 0.805 at 1; width r 0.352, 0.375, 0.392, 0.393). With
+  // consonant_targets, on the leave-one-speaker-out validation (pooled speech-frame r shown, height / width): 0.3
+  // 0.743 / 0.544, 0.5 0.739 / 0.556, 0.7 0.731 / 0.567; s4 adapted on half of grid-adapt 0.812, 0.809, 0.805;
+  // Japanese voice alone against the transcript's weights (bench/japanese_voice_only) offline 61.2 %, 64.1 % at 0.5.
   double width_weight = 0.5;
   // A Gaussian narrower than min_sigma opens or closes the mouth faster than lips move; one wider than
   // max_sigma blurs neighbouring syllables together and opens the mouth in the short pauses around them
@@ -60,6 +63,16 @@ struct BlendOptions {
   // 0.371; of both vowels: 0.775 / 0.366; letting the vowels' first and last Gaussians move into the
   // consonants instead, as an earlier version did: 0.790 / 0.374, and on top of these: no better).
   bool coarticulate_consonants = true;
+  // Targets a run of consonants between two vowels also gets a Gaussian of each, beside the coming vowel's: between
+  // vowels the lips spread or round by the consonants' own manner (s, t spread them; w, sh, r round them) as much as
+  // by the coming vowel, and the rig shows width only through these two shapes. At a pause the run only leads into
+  // or out of its vowel (loud noise into the live stream then keeps the mouth at rest). Leave-one-speaker-out
+  // validation (bench/synthesis_accuracy, pooled speech-frame r of what the weights show, height / width, at
+  // width_weight 0.5): the coming vowel's alone 0.738 / 0.476; i and u between two vowels 0.739 / 0.556 at 1.8 times
+  // the synthesis time; in every run 0.741 / 0.573; all five in every run 0.743 / 0.584 at about 5 times; the vowel
+  // before instead 0.713 / 0.478, or a 0.663 / 0.496 (these carry the last vowel's opening over, or open the
+  // consonants).
+  std::vector<std::string> consonant_targets = {"i", "u"};
   // The weights of targets not made for bilabials fall to 0 over the middle of every p/b/m segment
   // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
   // the Gaussians to the lips as closed, instead of cutting them down afterwards.
