@@ -3,18 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <random>
 #include <thread>
 
 #include "core/error.h"
 #include "model/default_model.h"
-#include "training/grid_corpus.h"
-#include "training/train.h"
 #include "phones/phone_set.h"
 #include "synth/band_matrix.h"
 #include "synth/synthesize.h"
 #include "synth/unit_scales.h"
 #include "test_support.h"
+#include "training/grid_corpus.h"
+#include "training/train.h"
 
 namespace vocalip {
 namespace {
@@ -271,10 +272,10 @@ TEST(BlendWeights, ConsonantsBetweenVowelsKeepTheMouthOpen) {
     const double open = t < 0.3 || t > 0.95 ? 0.0 : 1.0;
     x.samples.push_back({0.2 * open, 0.8 * open});
   }
-  BlendOptions with, without;
-  with.consonant_targets = {};
+  BlendOptions coming_vowel_only, without;
+  coming_vowel_only.consonant_targets = {};
   without.coarticulate_consonants = false;
-  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.4, with);
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.4, coming_vowel_only);
   const LipTrajectory shown = reproduce_lips(fit.weights, targets);
   const LipTrajectory without_them = reproduce_lips(fit_blend_weights(x, segments, targets, 100, 1.4, without).weights, targets);
   EXPECT_GT(shown.at(0.62).height, 0.72);  // of 0.8, in the middle of the consonants
@@ -310,6 +311,31 @@ TEST(BlendWeights, ConsonantsSpreadTheLipsWithTheSpreadShape) {
   EXPECT_GT(fit.weights.weights[1][55], 0.7);
   for (int frame : {37, 72}) EXPECT_GT(fit.weights.weights[0][frame], 3 * fit.weights.weights[1][frame]);  // vowels show "a"
   for (double w : fit.weights.weights[2]) EXPECT_LT(w, 0.1);  // nothing here is rounded
+}
+
+TEST(BlendWeights, ConsonantsAtAPauseOnlyLeadIntoTheirVowel) {
+  // "s a" after silence and "a s" before it: the runs there get the vowel's Gaussian alone, not i's or u's (what
+  // loud noise decoded as a fricative and a vowel would otherwise spread the mouth with); the run between the two
+  // a's gets all three.
+  const std::vector<BlendTarget> targets = {{"a", {0.2, 0.8}, {"a"}}, {"i", {0.6, 0.3}, {"i"}}, {"u", {-0.4, 0.2}, {"u"}}};
+  const std::vector<BlendSegment> segments = {{0, 0.3, "sil"},        {0.3, 0.4, "coronal"}, {0.4, 0.55, "a"},
+                                              {0.55, 0.7, "coronal"}, {0.7, 0.85, "a"},      {0.85, 0.95, "coronal"},
+                                              {0.95, 1.4, "sil"}};
+  LipTrajectory x{0, kLipMotionRate, std::vector<LipSample>(141, LipSample{0.3, 0.5})};
+  const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.4);
+  std::map<std::string, std::vector<size_t>> in;
+  for (const GaussianComponent& g : fit.components) {
+    const char* where = g.centre <= 0.4                       ? "before"
+                        : g.centre >= 0.85                    ? "after"
+                        : g.centre >= 0.55 && g.centre <= 0.7 ? "between"
+                                                              : "";
+    in[where].push_back(g.target);
+  }
+  EXPECT_EQ(in["before"], std::vector<size_t>{0});
+  EXPECT_EQ(in["after"], std::vector<size_t>{0});
+  std::vector<size_t> between = in["between"];
+  std::sort(between.begin(), between.end());
+  EXPECT_EQ(between, (std::vector<size_t>{0, 1, 2}));
 }
 
 TEST(BlendWeights, ATargetWithoutAShapeGetsNoGaussians) {
