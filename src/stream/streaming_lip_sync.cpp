@@ -37,12 +37,13 @@ double nominal_seconds(Language language, const std::string& phone) {
 constexpr double kBilabialSeamReachSeconds = 0.1;
 
 bool near_bilabial(const Timeline& timeline, double from, double to) {
-  const PhoneSet& phones = phone_set(timeline.language);
-  return std::any_of(timeline.segments.begin(), timeline.segments.end(), [&](const PhoneSegment& s) {
-    const PhoneInfo* info = phones.find(s.phone);
-    return info && info->group == "bilabial" && s.end > from - kBilabialSeamReachSeconds &&
-           s.start < to + kBilabialSeamReachSeconds;
-  });
+  for (size_t i = 0; i < timeline.segments.size(); ++i) {
+    const PhoneSegment& s = timeline.segments[i];
+    if (s.end > from - kBilabialSeamReachSeconds && s.start < to + kBilabialSeamReachSeconds &&
+        lip_group(timeline, i) == "bilabial")
+      return true;
+  }
+  return false;
 }
 
 bool has_vowel(const Timeline& timeline) {

@@ -166,10 +166,11 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
         add(window, static_cast<size_t>(n), s.start, end, centre, sigma);
         const bool between_two = i > 0 && last + 1 < segments.size() && target_index(targets, segments[i - 1].group) >= 0 &&
                                  target_index(targets, segments[last + 1].group) >= 0;
-        for (const std::string& name : between_two ? options.consonant_targets : std::vector<std::string>{})
-          if (const long o = target_index(targets, name);
-              o >= 0 && o != n && dot(targets[static_cast<size_t>(o)].shape, targets[static_cast<size_t>(o)].shape) > 0)
-            add(window, static_cast<size_t>(o), s.start, end, centre, sigma);
+        if (between_two)
+          for (const std::string& name : options.consonant_targets)
+            if (const long o = target_index(targets, name);
+                o >= 0 && o != n && dot(targets[static_cast<size_t>(o)].shape, targets[static_cast<size_t>(o)].shape) > 0)
+              add(window, static_cast<size_t>(o), s.start, end, centre, sigma);
       }
       i = last;
       continue;
