@@ -1,5 +1,7 @@
 // The default model built into the library (data/model/default.vocalip): trained from the GRID training
 // speakers with phone timelines from the forced aligner (training/grid_training.h, scripts/train_default_model.sh).
+#include "model/default_model.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,11 +13,12 @@
 
 #include "core/embedded_data.h"
 #include "core/error.h"
-#include "model/default_model.h"
-#include "training/grid_training.h"
 #include "model/model_file.h"
 #include "model/vocalic_units.h"
+#include "synth/synthesize.h"
 #include "test_support.h"
+#include "training/grid_training.h"
+#include "training/train.h"
 
 namespace vocalip {
 namespace {
@@ -81,9 +84,9 @@ TEST(DefaultModel, SpeakersAndUnitsAreTheTrainingSplits) {
   EXPECT_GE(s1->utterances, 850u);  // 873 in the split, minus any low-confidence alignment
   EXPECT_LE(s1->utterances, 873u);
   EXPECT_LT(s1->units_found - s1->units_accepted, s1->units_found / 20);  // aligned phones: few units are unusable
-  // Representatives only: every exact key keeps at most 16 of its pool, and no unit is kept twice.
+  // Representatives only: every key keeps at most max_instances_per_key of its pool, and no unit is kept twice.
   for (const auto& [key, inst] : model.instances) {
-    EXPECT_LE(inst.units.size(), 16u) << key.text();
+    EXPECT_LE(inst.units.size(), static_cast<size_t>(TrainingOptions{}.max_instances_per_key)) << key.text();
     EXPECT_GE(inst.pool, inst.units.size()) << key.text();
   }
 }
@@ -123,6 +126,20 @@ TEST(DefaultModel, TargetShapesAreWhatTheSpeakersLipsDo) {
     EXPECT_TRUE(v.learned[0]) << phone;
     EXPECT_EQ(v.targets[0], expected) << phone;
   }
+}
+
+// English r rounds the lips (data/phones/en.tsv puts it with w): the units learnt at r narrow the mouth where
+// those at d, between the same vowels, do not. With r coronal it drew on the units of every coronal, and "r" looked
+// like "d".
+TEST(DefaultModel, EnglishRRoundsTheLipsWhereDDoesNot) {
+  auto width_at_consonant = [](const std::string& consonant) {
+    Timeline t;
+    t.segments = {
+        {0, 0.3, "sil", ""}, {0.3, 0.5, "AA", "w"}, {0.5, 0.58, consonant, "w"}, {0.58, 0.78, "AA", "w"}, {0.78, 1.2, "sil", ""}};
+    return synthesize(t, default_model()).motion.trajectory.at(0.54).width;
+  };
+  const double r = width_at_consonant("R"), d = width_at_consonant("D");
+  EXPECT_LT(r, d - 0.2) << "r " << r << ", d " << d;
 }
 
 // ---- GRID alignment ----

@@ -17,8 +17,9 @@ namespace vocalip {
 // synthesis improves between releases; tests/batch_test.cpp pins it to a digest of `animate`'s output on the bundled
 // example, so that a change to the output fails that test until the revision here is raised.
 // 4: regressed closures weigh the height; 5: Japanese voice-only lips expected under the Japanese confusions; 6: consonants
-// between vowels show spread and rounded lips (BlendOptions::consonant_targets).
-inline constexpr const char* kBatchVersion = "vocalip 0.1.0, outputs 6";
+// between vowels show spread and rounded lips (BlendOptions::consonant_targets); 7: English r rounds the lips, and the
+// default model keeps 32 instances a key.
+inline constexpr const char* kBatchVersion = "vocalip 0.1.0, outputs 7";
 
 // What every worker shares: loaded once, only read afterwards.
 class BatchResources {

@@ -22,9 +22,10 @@ struct AdaptationOptions {
   // The base model's target shape counts as this many of the person's peaks: K = (n K_person + p K_base) / (n + p).
   // 3 -> 0.771, 10 -> 0.775, 30 -> 0.773.
   double target_prior_peaks = 10;
-  // Of a key where the person has units, how many of the base model's representatives stay next to theirs (the
-  // default model keeps 16 a key, so 16 keeps them all): 0 -> 0.734, 4 -> 0.755, 8 -> 0.759, 16 -> 0.775. Their
-  // units alone are too few to choose from; next to the base's, unit selection takes theirs where they fit.
+  // Of a key where the person has units, how many of the base model's representatives stay next to theirs: 0 ->
+  // 0.734, 4 -> 0.755, 8 -> 0.759, 16 -> 0.775 (the default model then kept 16 a key, so 16 kept them all); with 32
+  // a key, 16 -> 0.834, 32 -> 0.829. Their units alone are too few to choose from; next to the base's, unit
+  // selection takes theirs where they fit.
   int base_instances_kept = 16;
 };
 

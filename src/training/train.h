@@ -20,7 +20,10 @@ struct TrainingUtterance {
 };
 
 struct TrainingOptions {
-  int max_instances_per_key = 16;  // representatives kept per key
+  // Representatives kept per key. Leave-one-speaker-out validation, pooled speech-frame height r trajectory / shown:
+  // 8 -> 0.756 / 0.732, 16 -> 0.763 / 0.739, 32 -> 0.769 / 0.743, 64 -> 0.768 / 0.740 (with R coronal). Six
+  // speakers' instances of a key differ more than one speaker's did: a wider choice fits more contexts.
+  int max_instances_per_key = 32;
   std::array<uint16_t, 3> samples_per_part = {8, 12, 8};
   // A unit whose features lie more than this many robust standard deviations (1.4826 MAD) from the median of its
   // speaker's units of the same vowel target is dropped as a tracking or alignment outlier.
