@@ -148,7 +148,7 @@ std::vector<LabelInterval> read_esps_lab(const fs::path& path, double duration) 
 // ---- Boundary matching --------------------------------------------------------------------------------
 
 struct BoundaryErrors {
-  std::vector<double> errors;  // seconds, absolute
+  std::vector<double> errors;  // seconds, aligned less reference
   size_t reference_boundaries = 0;
   void add(const BoundaryErrors& other) {
     errors.insert(errors.end(), other.errors.begin(), other.errors.end());
@@ -195,7 +195,7 @@ BoundaryErrors score_boundaries(const std::vector<ReferencePhone>& reference, co
     const int a = matched[r];
     const bool scored = a >= 0 && matched[r + 1] == a + 1 && reference[r].end_known;
     const double error = scored ? timeline.segments[size_t(a)].end - reference[r].end : 0;
-    if (scored) result.errors.push_back(std::abs(error));
+    if (scored) result.errors.push_back(error);
     if (verbose) {
       std::printf("  %-9s %6s | %-6s ref %.3f", name.c_str(), reference[r].label.c_str(), reference[r + 1].label.c_str(),
                   reference[r].end);
@@ -207,17 +207,19 @@ BoundaryErrors score_boundaries(const std::vector<ReferencePhone>& reference, co
 }
 
 void print_accuracy_row(const std::string& name, int utterances, const BoundaryErrors& e) {
-  std::vector<double> sorted = e.errors;
+  std::vector<double> sorted;
+  double signed_sum = 0;
+  for (double x : e.errors) sorted.push_back(std::abs(x)), signed_sum += x;
   std::sort(sorted.begin(), sorted.end());
   auto share = [&](double limit) {
     return sorted.empty() ? 0.0 : 100.0 * double(std::upper_bound(sorted.begin(), sorted.end(), limit) - sorted.begin()) / double(sorted.size());
   };
   double sum = 0;
   for (double x : sorted) sum += x;
-  std::printf("| %-34s | %4d | %4zu / %-4zu | %6.1f %% | %6.1f %% | %6.1f ms | %6.1f ms |\n", name.c_str(), utterances,
-              sorted.size(), e.reference_boundaries, share(0.020), share(0.050),
-              sorted.empty() ? 0.0 : 1000 * sum / double(sorted.size()),
-              sorted.empty() ? 0.0 : 1000 * sorted[sorted.size() / 2]);
+  const double n = sorted.empty() ? 1.0 : double(sorted.size());
+  std::printf("| %-34s | %4d | %4zu / %-4zu | %6.1f %% | %6.1f %% | %6.1f ms | %6.1f ms | %+6.1f ms |\n", name.c_str(),
+              utterances, sorted.size(), e.reference_boundaries, share(0.020), share(0.050), 1000 * sum / n,
+              sorted.empty() ? 0.0 : 1000 * sorted[sorted.size() / 2], 1000 * signed_sum / n);
 }
 
 // ---- Speed ---------------------------------------------------------------------------------------------
@@ -484,9 +486,10 @@ int main(int argc, char** argv) try {
   Aligner aligner;
   const double model_seconds = wall_seconds() - load0;
 
-  std::printf("| %-34s | %4s | %-11s | %8s | %8s | %9s | %9s |\n", "reference", "utts", "scored/all", "<= 20 ms",
-              "<= 50 ms", "mean |err|", "median");
-  std::printf("|%s|------|-------------|----------|----------|-----------|-----------|\n", std::string(36, '-').c_str());
+  std::printf("| %-34s | %4s | %-11s | %8s | %8s | %9s | %9s | %9s |\n", "reference", "utts", "scored/all", "<= 20 ms",
+              "<= 50 ms", "mean |err|", "median", "mean err (aligned later +)");
+  std::printf("|%s|------|-------------|----------|----------|-----------|-----------|-----------|\n",
+              std::string(36, '-').c_str());
 
   std::vector<Utterance> all;  // every utterance with its transcript, for the confidence table
   if (!options.japanese_only) all = print_english_accuracy(aligner, english, options);

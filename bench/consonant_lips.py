@@ -10,6 +10,10 @@ closes it (height well below 0), a coronal or velar one leaves the lips to the v
 forced-aligned by the build given (`vocalip align --text`), its labels kept in CACHE (default
 /tmp/vocalip-consonant-lips) for the next run.
 
+A second table: the measured height around the middle of every aligned p/b/m (z-scored per utterance, the lip frames
+binned by their offset to 10 ms): where the lips are shut relative to the phone, which is where the rig's closure is
+put (kClosureLeadSeconds in src/synth/lip_motion.h).
+
   bench/consonant_lips.py VOCALIP [CACHE]
 """
 import csv
@@ -79,6 +83,10 @@ def lips(speaker, uid):
         k = min(range(len(times)), key=lambda i: abs(times[i] - t))
         return columns[0][k], columns[1][k]
 
+    def frames():
+        return zip(times, columns[1])
+
+    at.frames = frames
     return at
 
 
@@ -89,12 +97,19 @@ def main():
     os.makedirs(cache, exist_ok=True)
     groups, vowels = phone_table()
     found = defaultdict(list)  # phone -> [(width, height, speaker)]
+    around_bilabials = defaultdict(list)  # offset from the p/b/m's middle, ms -> heights
     for speaker, uid, transcript in training_utterances():
         at = lips(speaker, uid)
         if at is None:
             continue
         segments = aligned(vocalip, cache, speaker, uid, transcript)
         middle = [(s["start"] + s["end"]) / 2 for s in segments]
+        for i, s in enumerate(segments):
+            if s["group"] == "bilabial":
+                for t, h in at.frames():
+                    offset = round((t - middle[i]) * 100) * 10
+                    if abs(offset) <= 100:
+                        around_bilabials[offset].append(h)
         for i in range(1, len(segments) - 1):
             phone = segments[i]["phone"]
             if phone in vowels or phone == "sil":
@@ -110,6 +125,11 @@ def main():
             continue
         print(f"| {phone} | {groups.get(phone, '?')} | {len(rows)} | {len(set(r[2] for r in rows))} | "
               f"{statistics.mean(r[0] for r in rows):+.2f} | {statistics.mean(r[1] for r in rows):+.2f} |")
+    print()
+    print("| from the middle of an aligned p/b/m, ms | lip frames | height (z) |")
+    print("|---|---|---|")
+    for offset, heights in sorted(around_bilabials.items()):
+        print(f"| {offset:+d} | {len(heights)} | {statistics.mean(heights):+.2f} |")
 
 
 if __name__ == "__main__":

@@ -217,8 +217,9 @@ TEST(CliAnimate, TheMainJobGivesWeightsInRangeForEveryFrameWithTheEmbeddedModel)
   EXPECT_GT(peak, 0.3) << "the mouth never opens";
 }
 
-// What the rig shows is the weights: at every p/b/m all five fall near zero in the frame nearest the
-// closure; on open vowels they add up to a visible opening.
+// What the rig shows is the weights: at every p/b/m all five fall near zero in a frame of the segment (the closure
+// sits ahead of its middle, where measured lips shut: synth/lip_motion.h); on open vowels they add up to a visible
+// opening.
 TEST(CliAnimate, TheMouthClosesAtEveryBilabialAndOpensOnVowels) {
   nlohmann::json animation = animate_example_json();
   const double fps = animation.at("fps");
@@ -236,7 +237,11 @@ TEST(CliAnimate, TheMouthClosesAtEveryBilabialAndOpensOnVowels) {
     size_t frame = std::min(frames - 1, size_t(std::lround(middle * fps)));
     if (phoneme.at("group") == "bilabial") {
       ++bilabials;
-      EXPECT_LT(opening(frame), 0.1) << "open at " << phoneme.at("phone") << " " << middle;
+      double least = opening(frame);
+      for (size_t f = size_t(std::ceil(phoneme.at("start").get<double>() * fps));
+           f < frames && f <= phoneme.at("end").get<double>() * fps; ++f)
+        least = std::min(least, opening(f));
+      EXPECT_LT(least, 0.1) << "open at " << phoneme.at("phone") << " " << middle;
     } else if (phoneme.at("group") == "a" || phoneme.at("group") == "e" || phoneme.at("group") == "o") {
       vowels += 1;
       open_vowels += opening(frame) > 0.2;

@@ -229,7 +229,7 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
       const double w = g.amplitude * std::exp(-0.5 * std::pow((k / kLipMotionRate - g.centre) / g.sigma, 2));
       s.width += w * targets[g.target].shape.width, s.height += w * targets[g.target].shape.height;
     }
-    const double closing = closure_factor(k / kLipMotionRate, bilabial);
+    const double closing = closure_factor(k / kLipMotionRate, bilabial, kClosureLeadSeconds);
     x.samples.push_back({s.width * closing, s.height * closing});
   }
   const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.5);
@@ -240,7 +240,8 @@ TEST(BlendWeights, FitReproducesATrajectoryMadeOfTargetGaussians) {
   for (size_t k = 0; k < shown.samples.size(); ++k)
     squared += std::pow(shown.samples[k].height - x.samples[k].height, 2) + std::pow(shown.samples[k].width - x.samples[k].width, 2);
   EXPECT_LT(std::sqrt(squared / shown.samples.size()), 0.02);
-  EXPECT_LT(shown.at(0.475).height, 1e-6);  // closed at the middle of the bilabial
+  EXPECT_LT(shown.at(closure_centre(bilabial, kClosureLeadSeconds)).height,
+            1e-6);  // closed where the bilabial's closure is centred
   // Each Gaussian stays in a segment of its own target, or in a consonant next to one (the consonants' own
   // Gaussians, and the vowels' reaching into them); none in a pause.
   for (const GaussianComponent& g : fit.components) {
@@ -363,7 +364,22 @@ TEST(BlendWeights, BilabialClosureLeavesTargetsMadeForBilabialsOpen) {
   }
   const BlendFit fit = fit_blend_weights(x, segments, targets, 100, 1.2);
   EXPECT_NEAR(fit.weights.weights[1][50], 0.8, 0.05);
-  EXPECT_EQ(fit.weights.weights[0][50], 0.0);
+  const size_t closed = static_cast<size_t>(std::lround(closure_centre({0.45, 0.55, "B", ""}, kClosureLeadSeconds) * 100));
+  EXPECT_EQ(fit.weights.weights[0][closed], 0.0);
+}
+
+TEST(BilabialClosure, IsCentredAheadOfTheSegmentsMiddleButNeverBeforeItsStart) {
+  // GRID's measured lips are shut about 30 ms before the middle of an aligned p/b/m (lip_motion.h).
+  const PhoneSegment long_m{1.0, 1.12, "M", ""}, short_p{2.0, 2.04, "P", ""};
+  EXPECT_NEAR(closure_centre(long_m, kClosureLeadSeconds), 1.06 - kClosureLeadSeconds, 1e-12);
+  EXPECT_EQ(closure_centre(short_p, kClosureLeadSeconds), 2.0);
+  // Shut over half the segment around there, open again within the ramp: closed 30 ms before the middle of the M,
+  // already opening at its end, and fully open a ramp beyond.
+  EXPECT_NEAR(closure_factor(1.06 - kClosureLeadSeconds, long_m, kClosureLeadSeconds), 0.0, 1e-9);
+  EXPECT_NEAR(closure_factor(1.0, long_m, kClosureLeadSeconds), 0.0, 1e-9);
+  EXPECT_GT(closure_factor(1.12, long_m, kClosureLeadSeconds), 0.3);
+  EXPECT_NEAR(closure_factor(1.03 + 0.03 + kClosureRampSeconds, long_m, kClosureLeadSeconds), 1.0, 1e-9);
+  EXPECT_NEAR(closure_factor(2.0 - kMinClosedSeconds / 2, short_p, kClosureLeadSeconds), 0.0, 1e-9);
 }
 
 // ---- the whole stage on the hand-made model ----

@@ -201,6 +201,10 @@ struct StreamingLipSync::Impl {
     // A window is cut from the stream: at rest only where the stream itself starts, and where it has ended.
     synthesis.motion.rest_at_start = synthesis.blend.rest_at_start = first_frame == 0;
     synthesis.motion.rest_at_end = synthesis.blend.rest_at_end = finished;
+    // Live, a closure is found at most the look-ahead before its frames go out: centred ahead of the p/b/m's middle
+    // it often fell in frames already out (stream with the transcript, validation: shut at 92-96 % of the p/b/m
+    // instead of 96-100 %; voice only 81-98 % instead of 91-100 %).
+    synthesis.motion.closure_lead = synthesis.blend.closure_lead = 0;
     // The live posteriors, all scored by now, from the regression's reach before the window on, on its clock.
     FramePosteriors window_posteriors;
     if (posteriors) {

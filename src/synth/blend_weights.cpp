@@ -47,10 +47,10 @@ std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, dou
   for (const BlendSegment& s : segments) {
     if (s.group != "bilabial") continue;
     const PhoneSegment bilabial{s.start, s.end, {}, {}};
-    const double centre = (s.start + s.end) / 2, reach = closure_reach(bilabial);
+    const double centre = closure_centre(bilabial, options.closure_lead), reach = closure_reach(bilabial);
     const double first = std::max(0.0, std::ceil((centre - reach - start) * rate));
     for (size_t k = static_cast<size_t>(first); k < count && start + static_cast<double>(k) / rate <= centre + reach; ++k)
-      gain[k] *= closure_factor(start + static_cast<double>(k) / rate, bilabial);
+      gain[k] *= closure_factor(start + static_cast<double>(k) / rate, bilabial, options.closure_lead);
   }
   return gain;
 }

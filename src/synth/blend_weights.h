@@ -16,6 +16,7 @@
 
 #include "core/timeline.h"
 #include "model/unit_model.h"
+#include "synth/bilabial_closure.h"
 #include "synth/lip_trajectory.h"
 #include "synth/weight_track.h"
 
@@ -73,10 +74,11 @@ struct BlendOptions {
   // before instead 0.713 / 0.478, or a 0.663 / 0.496 (these carry the last vowel's opening over, or open the
   // consonants).
   std::vector<std::string> consonant_targets = {"i", "u"};
-  // The weights of targets not made for bilabials fall to 0 over the middle of every p/b/m segment
-  // (closure_factor, synth/lip_motion.h), so that a rig's mouth closes there; the fit knows this and fits
+  // The weights of targets not made for bilabials fall to 0 at every p/b/m segment, closure_lead s ahead of its middle
+  // (closure_factor, synth/bilabial_closure.h), so that a rig's mouth closes there; the fit knows this and fits
   // the Gaussians to the lips as closed, instead of cutting them down afterwards.
   bool close_bilabials = true;
+  double closure_lead = kClosureLeadSeconds;  // s, as LipMotionOptions::closure_lead
   // The weights rise from 0 over a leading pause / fall to 0 over a trailing one (as LipMotionOptions'
   // rest_at_start / rest_at_end: false for a window cut from a longer stream).
   bool rest_at_start = true;

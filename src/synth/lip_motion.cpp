@@ -20,18 +20,6 @@ double raised_cosine(double u) {
 }
 
 namespace {
-double closed_half_width(const PhoneSegment& bilabial) {
-  return std::max((bilabial.end - bilabial.start) / 4, kMinClosedSeconds / 2);
-}
-}  // namespace
-
-double closure_factor(double t, const PhoneSegment& bilabial) {
-  return raised_cosine((std::abs(t - (bilabial.start + bilabial.end) / 2) - closed_half_width(bilabial)) / kClosureRampSeconds);
-}
-
-double closure_reach(const PhoneSegment& bilabial) { return closed_half_width(bilabial) + kClosureRampSeconds; }
-
-namespace {
 
 constexpr double kStep = 1.0 / kLipMotionRate;
 // A source part shorter than this has no shape to stretch (a unit cut at the edge of its utterance).
@@ -288,7 +276,8 @@ void limit_speed(std::vector<LipSample>& values, double max_speed, bool pin_star
 }
 
 // Pulls the height to 0 over the middle half of every bilabial segment whose estimate does not close.
-std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height) {
+std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height,
+                                              double lead) {
   std::vector<size_t> enforced;
   const long first = grid_floor(trajectory.start_time);
   const long last = first + static_cast<long>(trajectory.samples.size()) - 1;
@@ -298,13 +287,13 @@ std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTraje
   for (size_t s = 0; s < timeline.segments.size(); ++s) {
     if (lip_group(timeline, s) != "bilabial") continue;
     const PhoneSegment& segment = timeline.segments[s];
-    const double centre = (segment.start + segment.end) / 2;
-    double lowest = height_at(std::lround(centre * kLipMotionRate));
+    const double centre = closure_centre(segment, lead);
+    double lowest = height_at(std::lround((segment.start + segment.end) / 2 * kLipMotionRate));
     for (long k = grid_ceil(segment.start); k <= grid_floor(segment.end); ++k) lowest = std::min(lowest, height_at(k));
     if (lowest <= closed_height) continue;
     const double reach = closure_reach(segment);
     for (long k = std::max(first, grid_floor(centre - reach)); k <= std::min(last, grid_ceil(centre + reach)); ++k)
-      height_at(k) *= closure_factor(grid_time(k), segment);
+      height_at(k) *= closure_factor(grid_time(k), segment, lead);
     enforced.push_back(s);
   }
   return enforced;
@@ -411,7 +400,8 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   limit_speed(sum, options.max_speed, options.rest_at_start && pause_first, options.rest_at_end && pause_last);
   motion.trajectory = {grid_time(first), kLipMotionRate, std::move(sum)};
   if (options.enforce_bilabial_closure)
-    motion.enforced_closures = enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height);
+    motion.enforced_closures =
+        enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height, options.closure_lead);
   return motion;
 }
 

@@ -25,6 +25,7 @@
 #include "core/timeline.h"
 #include "model/unit_model.h"
 #include "model/vocalic_units.h"
+#include "synth/bilabial_closure.h"
 #include "synth/lip_trajectory.h"
 
 namespace vocalip {
@@ -77,8 +78,11 @@ struct LipMotionOptions {
   // leaves or reaches rest no faster either. GRID's lips open and close at up to about 10. 0: no limit.
   double max_speed = 15;
   // Bilabials must close the mouth. The units carry the closure where the data does; where the estimate
-  // stays above closed_height through a p/b/m segment, its height is pulled to 0 over the segment's middle.
+  // stays above closed_height through a p/b/m segment, its height is pulled to 0 around closure_centre.
   bool enforce_bilabial_closure = true;
+  // s: the closure is centred this far ahead of the p/b/m's middle (synth/bilabial_closure.h). 0 live, where a
+  // closure is found at most the look-ahead before its frames go out.
+  double closure_lead = kClosureLeadSeconds;
   // Model units. About as closed as the measured mouth in relaxed pauses (their 90th percentile height is
   // about 0.35 in the default model's units): a unit that gets that low already closes; pulling it further
   // down to 0 made the estimate worse on the development split.
@@ -105,15 +109,5 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
 
 // Rising raised-cosine cross-fade: 0 at u <= 0, 1 at u >= 1, smooth in between.
 double raised_cosine(double u);
-
-// How much of the opening is left at time t near a bilabial segment whose closure is enforced: 0 over the
-// segment's middle half (at least kMinClosedSeconds, so that a frame shows it at 25 fps and up however short
-// the p/b/m: a 10 ms P closed for 5 ms fell between 30 fps frames), back to 1 within kClosureRampSeconds
-// outside it (lips close or open in about that time; faster would be a visible snap).
-inline constexpr double kClosureRampSeconds = 0.08;
-inline constexpr double kMinClosedSeconds = 0.04;
-double closure_factor(double t, const PhoneSegment& bilabial);
-// How far from the segment's centre closure_factor is below 1.
-double closure_reach(const PhoneSegment& bilabial);
 
 }  // namespace vocalip
