@@ -218,7 +218,7 @@ TEST(CliAnimate, TheMainJobGivesWeightsInRangeForEveryFrameWithTheEmbeddedModel)
 }
 
 // What the rig shows is the weights: at every p/b/m all five fall near zero in a frame of the segment (the closure
-// sits ahead of its middle, where measured lips shut: synth/lip_motion.h); on open vowels they add up to a visible
+// sits ahead of its middle, where measured lips shut: synth/bilabial_closure.h); on open vowels they add up to a visible
 // opening.
 TEST(CliAnimate, TheMouthClosesAtEveryBilabialAndOpensOnVowels) {
   nlohmann::json animation = animate_example_json();

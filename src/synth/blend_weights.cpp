@@ -55,6 +55,9 @@ std::vector<double> closure_gains(const std::vector<BlendSegment>& segments, dou
   return gain;
 }
 
+// A model that never saw a vowel has a zero shape for it: there is nothing to show, and its fit would divide by zero.
+bool has_shape(const BlendTarget& target) { return dot(target.shape, target.shape) > 0; }
+
 // The target of a vowel segment, or -1.
 long target_index(const std::vector<BlendTarget>& targets, const std::string& group) {
   for (size_t n = 0; n < targets.size(); ++n)
@@ -77,7 +80,7 @@ bool between_vowels(const BlendSegment& segment, const std::vector<BlendTarget>&
 long coarticulated_target(const std::vector<BlendSegment>& segments, const std::vector<BlendTarget>& targets, size_t first, size_t last) {
   long n = last + 1 < segments.size() ? target_index(targets, segments[last + 1].group) : -1;
   if (n < 0 && first > 0) n = target_index(targets, segments[first - 1].group);
-  return n >= 0 && dot(targets[static_cast<size_t>(n)].shape, targets[static_cast<size_t>(n)].shape) > 0 ? n : -1;
+  return n >= 0 && has_shape(targets[static_cast<size_t>(n)]) ? n : -1;
 }
 
 size_t sample_index(const LipTrajectory& x, double t) {
@@ -168,8 +171,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
                                  target_index(targets, segments[last + 1].group) >= 0;
         if (between_two)
           for (const std::string& name : options.consonant_targets)
-            if (const long o = target_index(targets, name);
-                o >= 0 && o != n && dot(targets[static_cast<size_t>(o)].shape, targets[static_cast<size_t>(o)].shape) > 0)
+            if (const long o = target_index(targets, name); o >= 0 && o != n && has_shape(targets[static_cast<size_t>(o)]))
               add(window, static_cast<size_t>(o), s.start, end, centre, sigma);
       }
       i = last;
@@ -177,7 +179,7 @@ BlendFit fit_blend_weights(const LipTrajectory& estimate, const std::vector<Blen
     }
     for (size_t n = 0; n < targets.size(); ++n) {
       const BlendTarget& target = targets[n];
-      if (dot(target.shape, target.shape) <= 0 || std::find(target.groups.begin(), target.groups.end(), s.group) == target.groups.end()) continue;
+      if (!has_shape(target) || std::find(target.groups.begin(), target.groups.end(), s.group) == target.groups.end()) continue;
       const int count = std::max(1, static_cast<int>(std::lround(length / options.gaussian_spacing)));
       const double share = length / count;
       for (int m = 0; m < count; ++m) {

@@ -275,7 +275,7 @@ void limit_speed(std::vector<LipSample>& values, double max_speed, bool pin_star
                  reachable((forward[k].height + backward[k].height) / 2, k)};
 }
 
-// Pulls the height to 0 over the middle half of every bilabial segment whose estimate does not close.
+// Pulls the height to 0 around closure_centre of every bilabial segment whose estimate does not close.
 std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height,
                                               double lead) {
   std::vector<size_t> enforced;
