@@ -444,7 +444,7 @@ TEST(Batch, TheVersionInTheHashesFollowsAnimatesOutput) {
   for (unsigned char c : rounded) digest = (digest ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(digest));
-  EXPECT_EQ(std::string(kBatchVersion) + " " + hex, "vocalip 0.1.0, outputs 8 30c36fcbf00b2b28")
+  EXPECT_EQ(std::string(kBatchVersion) + " " + hex, "vocalip 0.1.0, outputs 9 58b4c8e04dc816a8")
       << "animate's output has changed: raise the revision in kBatchVersion (src/batch/batch_line.h), so that batch "
          "re-runs the lines it made before, and pin the new pair here";
 }

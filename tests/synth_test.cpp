@@ -332,11 +332,16 @@ TEST(BlendWeights, ConsonantsAtAPauseOnlyLeadIntoTheirVowel) {
                                                               : "";
     in[where].push_back(g.target);
   }
-  EXPECT_EQ(in["before"], std::vector<size_t>{0});
-  EXPECT_EQ(in["after"], std::vector<size_t>{0});
-  std::vector<size_t> between = in["between"];
-  std::sort(between.begin(), between.end());
-  EXPECT_EQ(between, (std::vector<size_t>{0, 1, 2}));
+  // Which targets (a vowel's own Gaussians may sit on its segment's edge, beside the run's).
+  auto targets_in = [&](const char* where) {
+    std::vector<size_t> t = in[where];
+    std::sort(t.begin(), t.end());
+    t.erase(std::unique(t.begin(), t.end()), t.end());
+    return t;
+  };
+  EXPECT_EQ(targets_in("before"), std::vector<size_t>{0});
+  EXPECT_EQ(targets_in("after"), std::vector<size_t>{0});
+  EXPECT_EQ(targets_in("between"), (std::vector<size_t>{0, 1, 2}));
 }
 
 TEST(BlendWeights, ATargetWithoutAShapeGetsNoGaussians) {

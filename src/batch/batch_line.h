@@ -19,7 +19,7 @@ namespace vocalip {
 // 4: regressed closures weigh the height; 5: Japanese voice-only lips expected under the Japanese confusions; 6: consonants
 // between vowels show spread and rounded lips (BlendOptions::consonant_targets); 7: English r rounds the lips, and the
 // default model keeps 32 instances a key; 8: the mouth shuts 30 ms ahead of a p/b/m's middle (kClosureLeadSeconds).
-inline constexpr const char* kBatchVersion = "vocalip 0.1.0, outputs 8";
+inline constexpr const char* kBatchVersion = "vocalip 0.1.0, outputs 9";
 
 // What every worker shares: loaded once, only read afterwards.
 class BatchResources {

@@ -54,7 +54,13 @@ struct BlendOptions {
   // (development: shown height r 0.803 at 0.12, 0.807 at 0.16, 0.806 at 0.2; width r 0.391, 0.392, 0.394).
   double min_sigma = 0.03;
   double max_sigma = 0.16;
-  double gaussian_spacing = 0.2;     // s: a segment gets one Gaussian per this much of its length (at least 1)
+  // s: a segment gets one Gaussian per this much of its length, rounded (at least 1), so a vowel of 150 ms or more
+  // gets two: a slow speaker's long vowel opens, holds and narrows again, and one Gaussian draws it as a single hump.
+  // Leave-one-speaker-out validation, pooled speech-frame height r of what the weights show (s3, the slowest
+  // speaker, vowels twice s1's length): 0.2 -> 0.764 (0.683), 0.14 -> 0.766 (0.692), 0.12 -> 0.766 (0.694),
+  // 0.1 -> 0.767 (0.695), 0.07 -> 0.766 (0.699); s4 adapted on half of grid-adapt 0.847 -> 0.852; synthesis time
+  // the same within 1 %.
+  double gaussian_spacing = 0.1;
   // A vowel's Gaussians stay in its segment (as the poster's). Every run of consonants between vowels gets
   // one Gaussian of its own, of the vowel it leads into (of the vowel it follows where a pause or the end
   // comes next): the lips shape the coming vowel through the consonants before it (anticipatory
