@@ -18,7 +18,7 @@ target_compile_definitions(alignment_accuracy PRIVATE
   VOCALIP_BENCH_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Synthesis accuracy on the GRID validation split against measured lips: one table (bench/run_synthesis_accuracy.sh).
-add_executable(synthesis_accuracy synthesis_accuracy.cpp grid_sets.cpp synthesis_methods.cpp voice_only_methods.cpp lip_scores.cpp)
+add_executable(synthesis_accuracy synthesis_accuracy.cpp synthesis_choices.cpp grid_sets.cpp synthesis_methods.cpp voice_only_methods.cpp lip_scores.cpp)
 target_link_libraries(synthesis_accuracy PRIVATE vocalip_capture)
 target_compile_definitions(synthesis_accuracy PRIVATE VOCALIP_SHARED_DATA_DEFAULT="${VOCALIP_BENCH_SHARED_DATA}")
 

@@ -15,8 +15,9 @@
 // Validation holds whole speakers out (training/grid_corpus.h): each speaker but s1 is left out in turn and validated
 // by a model trained on the rest (s1's training sentences and the other small speakers); s1's held-out sentences are
 // validated by the model of the whole training split, which is how data/model/default.vocalip is made (the run says
-// whether its model is byte-identical to the embedded one). Every choice of parameters is made here (--set), never on
-// the evaluation set.
+// whether its model is byte-identical to the embedded one). Every choice of parameters is made here (--set, the names in
+// synthesis_choices.h), never on the evaluation set. --set fewer_fold_speakers=K trains each fold's model on K fewer of
+// the small speakers: how the figures grow with the speakers the model learns from.
 //
 // Each validation speaker's measured lips are normalised with their own neutral and range (the trainer's
 // speaker_normalisation over their lips and aligned timelines: a rig or a user calibrates to their own face); s1's
@@ -77,6 +78,7 @@
 #include "model/vocalic_units.h"
 #include "phones/phone_set.h"
 #include "synth/synthesize.h"
+#include "synthesis_choices.h"
 #include "synthesis_methods.h"
 #include "training/adapt.h"
 #include "training/grid_corpus.h"
@@ -135,46 +137,6 @@ std::string fixed(double v, int digits) {
   return buffer;
 }
 
-// --set NAME=VALUE: one option of "this method" and its ablations, or of
-// training (speaker_balance, max_instances_per_key) or adaptation (target_prior_peaks, base_instances_kept).
-// The lip regression's choices (--set regression_ridge, posterior_scale, regression_reach, regression_step,
-// regression_weight: the share of the regressed lips in the mixed row), and the live path's (live_ahead, live_ridge,
-// live_history, live_seam, live_closure_threshold).
-struct RegressionChoice {
-  double ridge = kRegressionRidge, posterior_scale = kPosteriorScale, weight = 0.5, loop_entry_cost = kPhoneLoopEntryCost,
-         transcript_weight = kTranscriptRegressionWeight;
-  // With a transcript, the regression's features: 0 the posteriors (as animate), 1 the aligned phones, 2 both (an
-  // experiment: one class per phone, 1 for the aligned phone at the frame).
-  int transcript_features = 0;
-  int reach = kRegressionReachFrames, step = kRegressionStepFrames;
-  // Live: how far ahead the taps reach, the ridge, and the s of phones before the frame in each window.
-  int live_ahead = kLiveRegressionAheadFrames;
-  double live_ridge = kRegressionRidge, live_history = StreamOptions{}.live_recognition_history;
-  double live_seam = StreamOptions{}.live_seam_seconds, live_closure_threshold = StreamOptions{}.live_closure_threshold;
-};
-
-// The aligned phones as "posteriors" at the posteriors' frame times: 1 for the phone the frame lies in (--set
-// transcript_features).
-FramePosteriors aligned_one_hot(const Timeline& timeline, const FramePosteriors& like) {
-  FramePosteriors out;
-  out.first_frame_time = like.first_frame_time, out.frame_seconds = like.frame_seconds;
-  out.classes.push_back(std::string("aligned ") + kPause);
-  for (const PhoneInfo& p : phone_set(Language::English).phones())
-    if (p.name != kPause) out.classes.push_back("aligned " + p.name);
-  std::map<std::string, size_t> index;
-  for (size_t c = 0; c < out.classes.size(); ++c) index[out.classes[c]] = c;
-  size_t s = 0;
-  for (size_t f = 0; f < like.frames(); ++f) {
-    const double t = like.first_frame_time + double(f) * like.frame_seconds;
-    while (s + 1 < timeline.segments.size() && timeline.segments[s].end <= t) ++s;
-    std::vector<float> row(out.classes.size(), 0.0f);
-    auto found = index.find("aligned " + timeline.segments[s].phone);
-    row[found != index.end() ? found->second : 0] = 1;
-    out.values.insert(out.values.end(), row.begin(), row.end());
-  }
-  return out;
-}
-
 // The transcript of a forced-aligned GRID timeline: its words in order.
 Transcript transcript_of(const Timeline& timeline) {
   std::string words, last;
@@ -183,98 +145,6 @@ Transcript transcript_of(const Timeline& timeline) {
     last = s.word;
   }
   return grid_transcript(words);
-}
-
-FramePosteriors transcript_features(const Timeline& timeline, const FramePosteriors& posteriors, int kind) {
-  if (kind == 0) return posteriors;
-  const FramePosteriors one_hot = aligned_one_hot(timeline, posteriors);
-  if (kind == 1) return one_hot;
-  FramePosteriors out = posteriors;
-  out.classes.insert(out.classes.end(), one_hot.classes.begin(), one_hot.classes.end());
-  out.values.clear();
-  for (size_t f = 0; f < posteriors.frames(); ++f) {
-    out.values.insert(out.values.end(), posteriors.frame(f), posteriors.frame(f) + posteriors.classes.size());
-    out.values.insert(out.values.end(), one_hot.frame(f), one_hot.frame(f) + one_hot.classes.size());
-  }
-  return out;
-}
-
-void set_option(SynthesisOptions& o, TrainingOptions& training, AdaptationOptions& adaptation, RegressionChoice& regression,
-                const std::string& assignment) {
-  const size_t equals = assignment.find('=');
-  if (equals == std::string::npos) throw Error("--set wants NAME=VALUE, not '" + assignment + "'");
-  const std::string name = assignment.substr(0, equals);
-  const double value = std::stod(assignment.substr(equals + 1));
-  const std::map<std::string, double*> options = {
-      {"scale_prior", &o.motion.scale_prior},
-      {"gradient_time_scale", &o.motion.gradient_time_scale},
-      {"max_stretch", &o.motion.max_stretch},
-      {"phone_mismatch_cost", &o.motion.phone_mismatch_cost},
-      {"duration_mismatch_cost", &o.motion.duration_mismatch_cost},
-      {"typicality_cost", &o.motion.typicality_cost},
-      {"selection_temperature", &o.motion.selection_temperature},
-      {"min_overlap", &o.motion.min_overlap},
-      {"relax_seconds", &o.motion.relax_seconds},
-      {"closed_height", &o.motion.closed_height},
-      {"max_speed", &o.motion.max_speed},
-      {"loss_scale", &o.blend.loss_scale},
-      {"min_sigma", &o.blend.min_sigma},
-      {"max_sigma", &o.blend.max_sigma},
-      {"gaussian_spacing", &o.blend.gaussian_spacing},
-      {"width_weight", &o.blend.width_weight},
-  };
-  if (auto it = options.find(name); it != options.end())
-    *it->second = value;
-  else if (name == "recognition_samples")
-    o.recognition_samples = static_cast<int>(value);
-  else if (name == "enforce_bilabial_closure")
-    o.motion.enforce_bilabial_closure = value != 0;
-  else if (name == "close_bilabials")
-    o.blend.close_bilabials = value != 0;
-  else if (name == "coarticulate_consonants")
-    o.blend.coarticulate_consonants = value != 0;
-  else if (name == "max_iterations")
-    o.blend.max_iterations = static_cast<int>(value);
-  else if (name == "speaker_balance")
-    training.speaker_balance = value;
-  else if (name == "max_instances_per_key")
-    training.max_instances_per_key = static_cast<int>(value);
-  else if (name == "regressed_closure_threshold")
-    o.regressed_closure_threshold = value;
-  else if (name == "regressed_closure_height_weight")
-    o.regressed_closure_height_weight = value;
-  else if (name == "regression_ridge")
-    regression.ridge = value;
-  else if (name == "posterior_scale")
-    regression.posterior_scale = value;
-  else if (name == "loop_entry_cost")
-    regression.loop_entry_cost = value;
-  else if (name == "regression_weight")
-    regression.weight = value;
-  else if (name == "transcript_regression_weight")
-    regression.transcript_weight = value;
-  else if (name == "transcript_features")
-    regression.transcript_features = static_cast<int>(value);
-  else if (name == "regression_reach")
-    regression.reach = static_cast<int>(value);
-  else if (name == "regression_step")
-    regression.step = static_cast<int>(value);
-  else if (name == "live_ahead")
-    regression.live_ahead = static_cast<int>(value);
-  else if (name == "live_ridge")
-    regression.live_ridge = value;
-  else if (name == "live_history")
-    regression.live_history = value;
-  else if (name == "live_seam")
-    regression.live_seam = value;
-  else if (name == "live_closure_threshold")
-    regression.live_closure_threshold = value;
-  else if (name == "target_prior_peaks")
-    adaptation.target_prior_peaks = value;
-  else if (name == "base_instances_kept")
-    adaptation.base_instances_kept = static_cast<int>(value);
-  else
-    throw Error("--set: unknown option '" + name + "'");
 }
 
 void print_row(const std::string& set, const std::string& method, const Samples& speech, const Samples& clip, double closure) {
@@ -336,21 +206,28 @@ int main(int argc, char** argv) {
   try {
     const auto clock_start = std::chrono::steady_clock::now();
     if (!cache.empty()) std::filesystem::create_directories(cache);
-    SynthesisOptions ours;
-    ours.fps = kEvaluationFps;
-    TrainingOptions training_options;
-    AdaptationOptions adaptation_options;
-    RegressionChoice regression_choice;
-    for (const std::string& setting : settings)
-      set_option(ours, training_options, adaptation_options, regression_choice, setting);
-    adaptation_options.training = training_options;
+    Choices choices;
+    choices.synthesis.fps = kEvaluationFps;
+    for (const std::string& setting : settings) set_choice(choices, setting);
+    choices.adaptation.training = choices.training;
+    const SynthesisOptions& ours = choices.synthesis;
+    const TrainingOptions& training_options = choices.training;
+    const AdaptationOptions& adaptation_options = choices.adaptation;
+    const RegressionChoice& regression_choice = choices.regression;
 
     const auto training_ids = grid_utterances(grid, GridSplit::Training);
     const std::vector<TrainingUtterance> training = load_all(grid, training_ids, cache, "training split");
+    // The training split without a validation fold's speaker (and choices.fewer_fold_speakers more of the small ones).
+    const std::vector<std::string> fold_speakers = grid_fold_speakers(grid);
     auto without = [&](const std::string& speaker) {
+      std::vector<std::string> left_out = {speaker};
+      const size_t at =
+          static_cast<size_t>(std::find(fold_speakers.begin(), fold_speakers.end(), speaker) - fold_speakers.begin());
+      for (int k = 1; k <= choices.fewer_fold_speakers && at < fold_speakers.size(); ++k)
+        left_out.push_back(fold_speakers[(at + static_cast<size_t>(k)) % fold_speakers.size()]);
       std::vector<TrainingUtterance> out;
       for (const TrainingUtterance& u : training)
-        if (u.speaker != speaker) out.push_back(u);
+        if (std::find(left_out.begin(), left_out.end(), u.speaker) == left_out.end()) out.push_back(u);
       return out;
     };
     auto only = [&](const std::string& speaker) {
@@ -383,7 +260,7 @@ int main(int argc, char** argv) {
         set.utterances.push_back(make_utterance(grid, std::move(u), *main_speaker));
       sets.push_back(std::move(set));
     }
-    for (const std::string& speaker : grid_fold_speakers(grid)) {
+    for (const std::string& speaker : fold_speakers) {
       fold_models[speaker] = std::make_unique<UnitModel>(train_model(without(speaker), training_options));
       std::vector<TrainingUtterance> own = only(speaker);
       const SpeakerModel normalisation = own_normalisation(speaker, own);
