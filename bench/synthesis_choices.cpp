@@ -74,6 +74,8 @@ void set_choice(Choices& choices, const std::string& assignment) {
     o.blend.max_iterations = static_cast<int>(value);
   else if (name == "speaker_balance")
     training.speaker_balance = value;
+  else if (name == "outlier_sigmas")
+    training.outlier_sigmas = value;
   else if (name == "max_instances_per_key")
     training.max_instances_per_key = static_cast<int>(value);
   else if (name == "regressed_closure_threshold")

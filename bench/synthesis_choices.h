@@ -1,6 +1,6 @@
 #pragma once
 // What one synthesis_accuracy run tries (--set NAME=VALUE): an option of "this method" and its ablations, of training
-// (speaker_balance, max_instances_per_key) or adaptation (target_prior_peaks, base_instances_kept); the lip
+// (speaker_balance, max_instances_per_key, outlier_sigmas) or adaptation (target_prior_peaks, base_instances_kept); the lip
 // regression's choices (regression_ridge, posterior_scale, regression_reach, regression_step, regression_weight: the
 // share of the regressed lips in the mixed row; transcript_regression_weight, transcript_features) and the live path's
 // (live_ahead, live_ridge, live_history, live_seam, live_closure_threshold); and the validation folds' training
