@@ -208,14 +208,12 @@ BoundaryErrors score_boundaries(const std::vector<ReferencePhone>& reference, co
 
 void print_accuracy_row(const std::string& name, int utterances, const BoundaryErrors& e) {
   std::vector<double> sorted;
-  double signed_sum = 0;
-  for (double x : e.errors) sorted.push_back(std::abs(x)), signed_sum += x;
+  double sum = 0, signed_sum = 0;
+  for (double x : e.errors) sorted.push_back(std::abs(x)), sum += std::abs(x), signed_sum += x;
   std::sort(sorted.begin(), sorted.end());
   auto share = [&](double limit) {
     return sorted.empty() ? 0.0 : 100.0 * double(std::upper_bound(sorted.begin(), sorted.end(), limit) - sorted.begin()) / double(sorted.size());
   };
-  double sum = 0;
-  for (double x : sorted) sum += x;
   const double n = sorted.empty() ? 1.0 : double(sorted.size());
   std::printf("| %-34s | %4d | %4zu / %-4zu | %6.1f %% | %6.1f %% | %6.1f ms | %6.1f ms | %+6.1f ms |\n", name.c_str(),
               utterances, sorted.size(), e.reference_boundaries, share(0.020), share(0.050), 1000 * sum / n,

@@ -1,5 +1,6 @@
 #include "synthesis_choices.h"
 
+#include <exception>
 #include <map>
 #include <string>
 #include <vector>
@@ -41,8 +42,13 @@ void set_choice(Choices& choices, const std::string& assignment) {
   const size_t equals = assignment.find('=');
   if (equals == std::string::npos) throw Error("--set wants NAME=VALUE, not '" + assignment + "'");
   const std::string name = assignment.substr(0, equals);
-  const double value = std::stod(assignment.substr(equals + 1));
-  const std::map<std::string, double*> options = {
+  double value = 0;
+  try {
+    value = std::stod(assignment.substr(equals + 1));
+  } catch (const std::exception&) {
+    throw Error("--set " + name + ": '" + assignment.substr(equals + 1) + "' is not a number");
+  }
+  const std::map<std::string, double*> reals = {
       {"scale_prior", &o.motion.scale_prior},
       {"gradient_time_scale", &o.motion.gradient_time_scale},
       {"max_stretch", &o.motion.max_stretch},
@@ -59,64 +65,47 @@ void set_choice(Choices& choices, const std::string& assignment) {
       {"max_sigma", &o.blend.max_sigma},
       {"gaussian_spacing", &o.blend.gaussian_spacing},
       {"width_weight", &o.blend.width_weight},
+      {"regressed_closure_threshold", &o.regressed_closure_threshold},
+      {"regressed_closure_height_weight", &o.regressed_closure_height_weight},
+      {"speaker_balance", &training.speaker_balance},
+      {"outlier_sigmas", &training.outlier_sigmas},
+      {"target_prior_peaks", &adaptation.target_prior_peaks},
+      {"regression_ridge", &regression.ridge},
+      {"posterior_scale", &regression.posterior_scale},
+      {"loop_entry_cost", &regression.loop_entry_cost},
+      {"regression_weight", &regression.weight},
+      {"transcript_regression_weight", &regression.transcript_weight},
+      {"live_ridge", &regression.live_ridge},
+      {"live_history", &regression.live_history},
+      {"live_seam", &regression.live_seam},
+      {"live_closure_threshold", &regression.live_closure_threshold},
   };
-  if (auto it = options.find(name); it != options.end())
-    *it->second = value;
-  else if (name == "recognition_samples")
-    o.recognition_samples = static_cast<int>(value);
-  else if (name == "enforce_bilabial_closure")
-    o.motion.enforce_bilabial_closure = value != 0;
-  else if (name == "close_bilabials")
-    o.blend.close_bilabials = value != 0;
-  else if (name == "coarticulate_consonants")
-    o.blend.coarticulate_consonants = value != 0;
-  else if (name == "max_iterations")
-    o.blend.max_iterations = static_cast<int>(value);
-  else if (name == "speaker_balance")
-    training.speaker_balance = value;
-  else if (name == "outlier_sigmas")
-    training.outlier_sigmas = value;
-  else if (name == "max_instances_per_key")
-    training.max_instances_per_key = static_cast<int>(value);
-  else if (name == "regressed_closure_threshold")
-    o.regressed_closure_threshold = value;
-  else if (name == "regressed_closure_height_weight")
-    o.regressed_closure_height_weight = value;
-  else if (name == "regression_ridge")
-    regression.ridge = value;
-  else if (name == "posterior_scale")
-    regression.posterior_scale = value;
-  else if (name == "loop_entry_cost")
-    regression.loop_entry_cost = value;
-  else if (name == "regression_weight")
-    regression.weight = value;
-  else if (name == "transcript_regression_weight")
-    regression.transcript_weight = value;
-  else if (name == "transcript_features")
-    regression.transcript_features = static_cast<int>(value);
-  else if (name == "regression_reach")
-    regression.reach = static_cast<int>(value);
-  else if (name == "regression_step")
-    regression.step = static_cast<int>(value);
-  else if (name == "live_ahead")
-    regression.live_ahead = static_cast<int>(value);
-  else if (name == "live_ridge")
-    regression.live_ridge = value;
-  else if (name == "live_history")
-    regression.live_history = value;
-  else if (name == "live_seam")
-    regression.live_seam = value;
-  else if (name == "live_closure_threshold")
-    regression.live_closure_threshold = value;
-  else if (name == "fewer_fold_speakers")
-    choices.fewer_fold_speakers = static_cast<int>(value);
-  else if (name == "target_prior_peaks")
-    adaptation.target_prior_peaks = value;
-  else if (name == "base_instances_kept")
-    adaptation.base_instances_kept = static_cast<int>(value);
+  const std::map<std::string, int*> counts = {
+      {"recognition_samples", &o.recognition_samples},
+      {"max_iterations", &o.blend.max_iterations},
+      {"max_instances_per_key", &training.max_instances_per_key},
+      {"base_instances_kept", &adaptation.base_instances_kept},
+      {"transcript_features", &regression.transcript_features},
+      {"regression_reach", &regression.reach},
+      {"regression_step", &regression.step},
+      {"live_ahead", &regression.live_ahead},
+      {"fewer_fold_speakers", &choices.fewer_fold_speakers},
+  };
+  const std::map<std::string, bool*> switches = {
+      {"enforce_bilabial_closure", &o.motion.enforce_bilabial_closure},
+      {"close_bilabials", &o.blend.close_bilabials},
+      {"coarticulate_consonants", &o.blend.coarticulate_consonants},
+  };
+  if (auto r = reals.find(name); r != reals.end())
+    *r->second = value;
+  else if (auto c = counts.find(name); c != counts.end())
+    *c->second = static_cast<int>(value);
+  else if (auto b = switches.find(name); b != switches.end())
+    *b->second = value != 0;
   else
     throw Error("--set: unknown option '" + name + "'");
 }
+
 FramePosteriors transcript_features(const Timeline& timeline, const FramePosteriors& posteriors, int kind) {
   if (kind == 0) return posteriors;
   const FramePosteriors one_hot = aligned_one_hot(timeline, posteriors);

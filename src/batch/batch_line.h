@@ -18,7 +18,8 @@ namespace vocalip {
 // example, so that a change to the output fails that test until the revision here is raised.
 // 4: regressed closures weigh the height; 5: Japanese voice-only lips expected under the Japanese confusions; 6: consonants
 // between vowels show spread and rounded lips (BlendOptions::consonant_targets); 7: English r rounds the lips, and the
-// default model keeps 32 instances a key; 8: the mouth shuts 30 ms ahead of a p/b/m's middle (kClosureLeadSeconds).
+// default model keeps 32 instances a key; 8: the mouth shuts 30 ms ahead of a p/b/m's middle (kClosureLeadSeconds); 9: a
+// Gaussian per 0.1 s of a segment (BlendOptions::gaussian_spacing).
 inline constexpr const char* kBatchVersion = "vocalip 0.1.0, outputs 9";
 
 // What every worker shares: loaded once, only read afterwards.
