@@ -21,7 +21,7 @@
 // the loop's phone string under a Japanese phone bigram, JSUT's 5,000 sentences (JSUT_LABELS: ../shared/data/
 // jsut-label-monophone) written in the loop's phones; the two languages' models' fit, minus the log posterior per
 // speech frame of the English loop's phone less that of the Japanese classes' best path. None separates the languages
-// (README "Without a transcript"), so nothing warns of them.
+// (docs/voice-only.md), so nothing warns of them.
 #include "align/recognition_confidence.h"
 
 #include <algorithm>

@@ -3,13 +3,13 @@
 // a crash, but the lips then move to sounds no one said. The phone loop over the frame-level phone posteriors
 // (phone_loop.h) hears most of their sound as pauses (the models of silence and noise), where it hears clean speech as
 // phones: so the share of a recording's sound that the loop puts in pauses says how unsure the recognition is.
-// Measured on development speech, music and noise (bench/run_recognition_confidence.sh, README "Without a
-// transcript"): English and Japanese speech at most 0.44 (all 1,065 GRID training utterances among them), music 0.70-1.00
+// Measured on development speech, music and noise (bench/run_recognition_confidence.sh, docs/voice-only.md,
+// English): English and Japanese speech at most 0.44 (all 1,065 GRID training utterances among them), music 0.70-1.00
 // (0.61-1.00 over a stream's first 3 s), white, pink and brown noise that sounds 1.00.
 // Other measures tried while choosing it told music from speech less well (the Japanese classes' score margin, pitch
 // strength) or not at all (posterior entropy, the loop's agreement with each frame's best phone), and none told English
 // from Japanese speech; nor did the measures of rhythm, phonotactics and the two languages' models' fit looked for since
-// (bench/recognition_confidence.cpp, README "Without a transcript"), so speech in another language than --lang does
+// (bench/recognition_confidence.cpp, docs/voice-only.md), so speech in another language than --lang does
 // not warn.
 #include "audio/audio.h"
 #include "core/frame_posteriors.h"

@@ -37,7 +37,7 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
   } else {
     // Japanese phone classes decoded from the same posteriors (japanese_phone_decoder.h); the lips come from the
     // phones, as with a transcript (the English lip regression does not tell Japanese vowels apart, and its closures
-    // fall at pauses and k/t, not at Japanese m: README, "tried and not kept").
+    // fall at pauses and k/t, not at Japanese m: docs/voice-only.md, Japanese).
     out.timeline = decode_japanese_phones(posteriors, input.duration());
     unsure = recognition_unsure(audio, posteriors);  // the Japanese classes hear much of music as speech: the loop does not
   }

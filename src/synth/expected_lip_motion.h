@@ -6,7 +6,7 @@
 // So a recognised timeline gets the lips expected under that uncertainty instead: the mean of the eq. 1
 // trajectories of `samples` timelines whose phones are drawn from P(spoken | recognised) (synth/phone_confusion.h),
 // segment by segment, on the recognised segmentation. On the GRID validation this moves height r to about 0.52
-// (README "Without a transcript"). Deterministic: the draws come from a fixed seed.
+// (docs/voice-only.md). Deterministic: the draws come from a fixed seed.
 #include "core/timeline.h"
 #include "model/unit_model.h"
 #include "synth/lip_motion.h"

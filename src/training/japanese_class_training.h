@@ -21,7 +21,7 @@ inline constexpr double kJapaneseClassFloor = 1e-3;
 inline constexpr double kJapaneseClassRidge = 1e-3;
 // How much each frame of real English speech (GRID, english_as_japanese) weighs in the covariance within the classes
 // against one of Open JTalk's (JapaneseClassSums::solve's spread). Chosen on ja-speech (tools/train_ja_phone_classes.cpp
-// --grid-weight; README "Japanese phone classes").
+// --grid-weight; docs/voice-only.md, Japanese).
 inline constexpr double kJapaneseClassGridWeight = 3;
 // How much each frame of real Japanese speech (ja-speech, forced-aligned to its transcript) weighs against one of
 // Open JTalk's, in the class means and the covariance. Chosen on ja-speech, leaving each of its folders out in turn.
