@@ -55,7 +55,7 @@ target_include_directories(vocalip_headers INTERFACE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(vocalip_headers INTERFACE nlohmann_json::nlohmann_json)
 
 file(GLOB_RECURSE VOCALIP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/(cli|capture|render)/")
+list(FILTER VOCALIP_SOURCES EXCLUDE REGEX "/src/(cli|capture|render|api)/")
 add_library(vocalip_lib STATIC ${VOCALIP_SOURCES} ${CMAKE_BINARY_DIR}/generated/embedded_data.cpp)
 set_target_properties(vocalip_lib PROPERTIES OUTPUT_NAME vocalip POSITION_INDEPENDENT_CODE ON)
 target_include_directories(vocalip_lib PRIVATE ${MECAB_INCLUDE_DIR} ${POCKETSPHINX_INCLUDE_DIRS} ${ESPEAK_INCLUDE_DIRS})
@@ -144,7 +144,25 @@ target_sources(vocalip_render_plugin PRIVATE $<TARGET_OBJECTS:vocalip_render_obj
 target_link_libraries(vocalip_render_plugin PRIVATE ${VOCALIP_RENDER_LIBRARIES})
 target_link_libraries(vocalip_view_plugin PRIVATE PkgConfig::HTTPLIB)
 target_compile_definitions(vocalip_view_plugin PRIVATE VOCALIP_VIEWER_BUILD_DIR="${VOCALIP_VIEWER_BUILD_DIR}")
-install(TARGETS vocalip vocalip_lib vocalip_capture vocalip_render)
+# The C library for programs of other languages and engines (src/api/vocalip.h): libvocalip.so with the C API alone
+# exported (cmake/vocalip.map), the header and a pkg-config file. The static stage libraries are the build's own
+# (tests, benches, the CLI) and are not installed.
+include(GNUInstallDirs)
+add_library(vocalip_shared SHARED ${CMAKE_SOURCE_DIR}/src/api/vocalip.cpp)
+set_target_properties(vocalip_shared PROPERTIES OUTPUT_NAME vocalip VERSION ${PROJECT_VERSION} SOVERSION 0
+                                                C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+                                                LINK_DEPENDS ${CMAKE_SOURCE_DIR}/cmake/vocalip.map)
+target_include_directories(vocalip_shared INTERFACE ${CMAKE_SOURCE_DIR}/src/api)
+target_link_libraries(vocalip_shared PRIVATE vocalip_lib)
+target_link_options(vocalip_shared PRIVATE -Wl,--version-script=${CMAKE_SOURCE_DIR}/cmake/vocalip.map -Wl,--no-undefined
+                                           -Wl,--as-needed)
+target_compile_options(vocalip_shared PRIVATE -Wall -Wextra)
+target_compile_definitions(vocalip_shared PRIVATE VOCALIP_VERSION="${PROJECT_VERSION}")
+file(RELATIVE_PATH VOCALIP_PC_INCLUDEDIR /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p/${CMAKE_INSTALL_INCLUDEDIR})
+configure_file(${CMAKE_SOURCE_DIR}/cmake/vocalip.pc.in ${CMAKE_BINARY_DIR}/vocalip.pc @ONLY)
+install(TARGETS vocalip vocalip_shared)
+install(FILES ${CMAKE_SOURCE_DIR}/src/api/vocalip.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_BINARY_DIR}/vocalip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(TARGETS vocalip_cli vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
         LIBRARY DESTINATION ${VOCALIP_PLUGIN_INSTALL_DIR})
 

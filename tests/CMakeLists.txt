@@ -68,3 +68,14 @@ add_test(NAME BlenderAddon.the_panel_and_the_modal_run_work_in_the_interface
                  $<TARGET_FILE:vocalip> ${CMAKE_BINARY_DIR}/examples/hello.wav ${CMAKE_SOURCE_DIR}/examples/hello.txt)
 set_tests_properties(BlenderAddon.the_panel_and_the_modal_run_work_in_the_interface PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/blender/addon_test.py)
+
+# The C library as other languages meet it: through its header and libvocalip.so.
+target_link_libraries(c_api_test PRIVATE vocalip_shared)
+# The installed library, header and pkg-config file, as a C program is built against them.
+set(VOCALIP_INSTALL_TEST_CFLAGS "")
+if(VOCALIP_SANITIZE)
+  set(VOCALIP_INSTALL_TEST_CFLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME InstalledLibrary
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} "${VOCALIP_INSTALL_TEST_CFLAGS}")
+set_tests_properties(InstalledLibrary PROPERTIES TIMEOUT 300)

@@ -69,10 +69,10 @@ const JapaneseFrontEnd& BatchResources::japanese() const {
 
 namespace {
 // posteriors: of English audio (synth/lip_regression.h), else null.
-Animation animation_of(Timeline timeline, double duration, const BatchResources& resources,
+Animation animation_of(Timeline timeline, double duration, double fps, const BatchResources& resources,
                        const FramePosteriors* posteriors = nullptr) {
   SynthesisOptions synthesis;
-  synthesis.fps = resources.fps();
+  synthesis.fps = fps;
   synthesis.posteriors = posteriors;
   SynthesisResult result = synthesize(timeline, resources.model(), synthesis);
   return {std::move(timeline), std::move(result.weights), std::move(result.lip), duration};
@@ -96,47 +96,49 @@ std::string line_content_hash(const BatchLine& line, const BatchResources& resou
   return hash.hex();
 }
 
-std::string animate_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker, std::string* warning) {
+Animation animate_utterance(const Audio* audio, const std::optional<std::string>& transcript_text, const std::string& lang,
+                            double fps, const BatchResources& resources, LineWorker& worker, std::string* warning) {
   auto scorer = [&worker](Language language) {  // English audio's posteriors, with or without a transcript
     if (language == Language::English && !worker.scorer) worker.scorer = std::make_unique<PhonePosteriorScorer>();
     return worker.scorer.get();
   };
+  if (audio && !transcript_text) {
+    // Without text there is no script to tell the language by: auto recognises English phones.
+    const Language language = choose_language(lang, "");
+    VoiceOnlyPhones phones = voice_only_phones(*audio, language, true, {}, scorer(language));  // as `vocalip animate AUDIO`
+    for (const std::string& w : phones.warnings)
+      if (warning) *warning += (warning->empty() ? "" : "; ") + w;
+    return animation_of(std::move(phones.timeline), audio->duration(), fps, resources,
+                        phones.posteriors ? &*phones.posteriors : nullptr);
+  }
+  if (!transcript_text) throw Error("nothing to animate: give audio, a transcript, or both");
+  const std::string& text = *transcript_text;
+  const Language language = choose_language(lang, text);
+  Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);
+  if (!audio) {
+    Timeline timeline = timeline_from_text(text, transcript);
+    const double duration = timeline.segments.back().end;
+    return animation_of(std::move(timeline), duration, fps, resources);
+  }
+  if (!worker.aligner) worker.aligner = std::make_unique<Aligner>();
+  Timeline timeline = worker.aligner->align(*audio, transcript);
+  // As `vocalip animate AUDIO --text ...`: English audio's posteriors give the voice's share of the lips.
+  std::optional<FramePosteriors> posteriors = transcript_lip_posteriors(*audio, language, scorer(language));
+  if (warning && timeline.low_confidence) *warning = "the audio matches the transcript poorly";
+  return animation_of(std::move(timeline), audio->duration(), fps, resources, posteriors ? &*posteriors : nullptr);
+}
+
+std::string animate_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker, std::string* warning) {
   ExportFormat format = export_format_for(line.output, line.format);
   ExportOptions export_options;
   if (!line.audio.empty()) export_options.sound_file = std::filesystem::absolute(line.audio).string();
-
-  std::string text = line_text(line);
-  Timeline timeline;
-  std::optional<FramePosteriors> posteriors;
-  double duration = 0;
-  if (!line.audio.empty() && line.text.empty() && line.text_file.empty()) {
-    Audio audio = load_audio(line.audio);
-    duration = audio.duration();
-    // Without text there is no script to tell the language by: auto recognises English phones.
-    const Language language = choose_language(line.lang, "");
-    VoiceOnlyPhones phones = voice_only_phones(audio, language, true, {}, scorer(language));  // as `vocalip animate AUDIO`
-    for (const std::string& w : phones.warnings)
-      if (warning) *warning += (warning->empty() ? "" : "; ") + w;
-    return export_bytes(
-        animation_of(std::move(phones.timeline), duration, resources, phones.posteriors ? &*phones.posteriors : nullptr), format,
-        export_options);
-  }
-  Language language = choose_language(line.lang, text);
-  Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);
-  if (line.audio.empty()) {
-    timeline = timeline_from_text(text, transcript);
-    duration = timeline.segments.back().end;
-  } else {
-    Audio audio = load_audio(line.audio);
-    duration = audio.duration();
-    if (!worker.aligner) worker.aligner = std::make_unique<Aligner>();
-    timeline = worker.aligner->align(audio, transcript);
-    posteriors = transcript_lip_posteriors(audio, language, scorer(language));  // as `vocalip animate AUDIO --text ...`
-  }
-  if (warning && timeline.low_confidence) *warning = "the audio matches the transcript poorly";
-
-  return export_bytes(animation_of(std::move(timeline), duration, resources, posteriors ? &*posteriors : nullptr), format,
-                      export_options);
+  // A text file is a transcript even when it is empty (the front end refuses it): only a line without one is voice only.
+  std::optional<std::string> text;
+  if (!line.text.empty() || !line.text_file.empty()) text = line_text(line);
+  std::optional<Audio> audio;
+  if (!line.audio.empty()) audio = load_audio(line.audio);
+  return export_bytes(animate_utterance(audio ? &*audio : nullptr, text, line.lang, resources.fps(), resources, worker, warning),
+                      format, export_options);
 }
 
 std::filesystem::path hash_file_of(const std::filesystem::path& output) {

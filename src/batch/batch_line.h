@@ -2,11 +2,14 @@
 // One line of a batch: its content hash (for skipping unchanged lines) and the work of `vocalip animate` on it.
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "align/aligner.h"
 #include "align/phone_posteriors.h"
+#include "audio/audio.h"
 #include "batch/manifest.h"
+#include "export/animation.h"
 #include "model/unit_model.h"
 #include "text/english.h"
 #include "text/japanese.h"
@@ -56,10 +59,16 @@ struct LineWorker {
   std::unique_ptr<PhonePosteriorScorer> scorer;
 };
 
-// The output file's contents, exactly as `vocalip animate` writes them for the same inputs, with the worker's models.
-// warning is set (one line) where `vocalip animate` warns: the audio matches the transcript poorly, or, without a
-// transcript, it is narrow band or most of its sound is not heard as speech (both: joined by "; "). Throws Error with a
-// one-line reason.
+// What `vocalip animate` makes of an utterance: audio (null: timing from the text alone) with its transcript (none:
+// the phones recognised from the voice, in the language of lang), lang as --lang (en, ja, auto), at fps frames a
+// second, with the worker's models. warning is set (one line) where `vocalip animate` warns: the audio matches the
+// transcript poorly, or, without a transcript, it is narrow band or most of its sound is not heard as speech (both:
+// joined by "; "). Throws Error with a one-line reason.
+Animation animate_utterance(const Audio* audio, const std::optional<std::string>& transcript, const std::string& lang, double fps,
+                            const BatchResources& resources, LineWorker& worker, std::string* warning = nullptr);
+
+// The output file's contents, exactly as `vocalip animate` writes them for the same inputs (animate_utterance, then
+// the line's format).
 std::string animate_line(const BatchLine& line, const BatchResources& resources, LineWorker& worker,
                          std::string* warning = nullptr);
 
