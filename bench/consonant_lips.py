@@ -12,7 +12,7 @@ forced-aligned by the build given (`vocalip align --text`), its labels kept in C
 
 A second table: the measured height around the middle of every aligned p/b/m (z-scored per utterance, the lip frames
 binned by their offset to 10 ms): where the lips are shut relative to the phone, which is where the rig's closure is
-put (kClosureLeadSeconds in src/synth/lip_motion.h).
+put (kClosureLeadSeconds in src/synth/bilabial_closure.h).
 
   bench/consonant_lips.py VOCALIP [CACHE]
 """

@@ -54,7 +54,6 @@ class AcousticModel {
   // Context-independent phone id of an acoustic phone name ("AA", "SIL"), or -1.
   int phone_id(std::string_view name) const;
   int silence_id() const { return silence_id_; }
-  bool is_filler(int phone) const { return filler_[phone]; }
 
   // The HMM of base phone in context; backs off to other word positions, then to the context-independent
   // phone, when the model has no such triphone. Fillers (SIL, noise) have no context.

@@ -40,12 +40,11 @@ class JapanesePhoneSearch {
   // The next frame's class scores (japanese_class_scores' row).
   void advance(const double* scores);
   size_t frames() const { return frames_; }
-  // The class of every frame from `from` (at least forgotten()) to frames() on the best path so far; `ended`: the
-  // audio has ended, so the path ends a class's chain (not in the middle of a class shorter than minimum_frames).
+  // The class of every frame from `from` (not before the frame last given to forget_before) to frames() on the best path so far;
+  // `ended`: the audio has ended, so the path ends a class's chain (not in the middle of a class shorter than minimum_frames).
   std::vector<size_t> best_path(size_t from, bool ended = false) const;
   // The search's memory of frames before this one is let go: best_path asks for none of them again.
   void forget_before(size_t frame);
-  size_t forgotten() const { return first_kept_; }
 
  private:
   size_t classes_, states_;

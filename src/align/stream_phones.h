@@ -1,7 +1,7 @@
 #pragma once
-// What a live stream's phone source gives (align/streaming_aligner.h with a transcript,
-// align/streaming_recogniser.h without): phones fixed up to a time by a fixed-lag decision, provisional ones
-// after it, and the interface both share, so that stream/ synthesises from either.
+// What a live stream's phone source gives (align/streaming_aligner.h with a transcript; without one
+// align/live_phone_loop.h for English, align/streaming_japanese_decoder.h for Japanese): phones fixed up to a time by a fixed-lag
+// decision, provisional ones after it, and the interface both share, so that stream/ synthesises from either.
 #include <cstdint>
 #include <span>
 #include <string>

@@ -9,7 +9,6 @@ namespace vocalip {
 class SharedLibrary {
  public:
   explicit SharedLibrary(const char* soname) : handle_(dlopen(soname, RTLD_NOW | RTLD_LOCAL)) {}
-  bool opened() const { return handle_ != nullptr; }
   // Sets `function` to the library's `name`; false (and null) if the library is not open or lacks it.
   template <typename Function>
   bool bind(Function& function, const char* name) const {

@@ -89,8 +89,8 @@ struct StreamingLipSync::Impl {
   LipSample last_lip;
   bool finished = false;
   bool recognised = false;  // no transcript: phones recognised
-  // English without a transcript: the live posteriors the lips are regressed from (the phone loop's, or scored
-  // alongside PocketSphinx's recogniser: own_posteriors), and the regression.
+  // English: the live posteriors the lips are regressed from (without a transcript the phone loop's; with one scored
+  // alongside the streaming aligner: own_posteriors), and the regression.
   const LivePhonePosteriors* posteriors = nullptr;
   std::unique_ptr<LivePhonePosteriors> own_posteriors;
   const LipRegression* regression = nullptr;

@@ -40,7 +40,6 @@
 
 #include "align/aligner.h"
 #include "align/japanese_phone_classes.h"
-#include "align/stream_phones.h"
 #include "model/unit_model.h"
 #include "synth/synthesize.h"
 #include "text/transcript.h"

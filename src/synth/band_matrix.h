@@ -1,7 +1,6 @@
 #pragma once
 // A symmetric banded matrix and its Cholesky solve: the normal equations of the blend-weight fit, whose
 // Jacobian is banded because each Gaussian only reaches a few neighbouring segments. O(n * band^2).
-#include <algorithm>
 #include <cstddef>
 #include <vector>
 

@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kTargetQuantile = 0.9;
 // The fit sees the trajectory at this rate: lips move below 10 Hz, and the narrowest Gaussian (min_sigma,
-// 50 ms) still spans several samples. (50 Hz fitted no better on the development split, at 1.4 times the cost.)
+// 30 ms) still spans several samples. (50 Hz fitted no better on the development split, at 1.4 times the cost.)
 constexpr double kFitRate = 100.0 / 3;
 
 double dot(const LipSample& a, const LipSample& b) { return a.width * b.width + a.height * b.height; }

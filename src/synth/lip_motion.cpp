@@ -276,9 +276,7 @@ void limit_speed(std::vector<LipSample>& values, double max_speed, bool pin_star
 }
 
 // Pulls the height to 0 around closure_centre of every bilabial segment whose estimate does not close.
-std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height,
-                                              double lead) {
-  std::vector<size_t> enforced;
+void enforce_bilabial_closures(const Timeline& timeline, LipTrajectory& trajectory, double closed_height, double lead) {
   const long first = grid_floor(trajectory.start_time);
   const long last = first + static_cast<long>(trajectory.samples.size()) - 1;
   auto height_at = [&](long k) -> double& {
@@ -294,9 +292,7 @@ std::vector<size_t> enforce_bilabial_closures(const Timeline& timeline, LipTraje
     const double reach = closure_reach(segment);
     for (long k = std::max(first, grid_floor(centre - reach)); k <= std::min(last, grid_ceil(centre + reach)); ++k)
       height_at(k) *= closure_factor(grid_time(k), segment, lead);
-    enforced.push_back(s);
   }
-  return enforced;
 }
 
 }  // namespace
@@ -400,8 +396,7 @@ LipMotion estimate_lip_motion(const Timeline& timeline, const UnitModel& model, 
   limit_speed(sum, options.max_speed, options.rest_at_start && pause_first, options.rest_at_end && pause_last);
   motion.trajectory = {grid_time(first), kLipMotionRate, std::move(sum)};
   if (options.enforce_bilabial_closure)
-    motion.enforced_closures =
-        enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height, options.closure_lead);
+    enforce_bilabial_closures(timeline, motion.trajectory, options.closed_height, options.closure_lead);
   return motion;
 }
 

@@ -100,8 +100,7 @@ struct PlacedUnit {
 struct LipMotion {
   LipTrajectory trajectory;  // at kLipMotionRate, covering the timeline
   std::vector<PlacedUnit> units;
-  double cost = 0;           // E (with the target cost) at the chosen instances and scales
-  std::vector<size_t> enforced_closures;  // timeline segments whose closure had to be enforced
+  double cost = 0;  // E (with the target cost) at the chosen instances and scales
 };
 
 // Throws Error for timelines check_timeline() rejects and for vowels the model has no unit for.

@@ -23,9 +23,10 @@ inline constexpr double kMaxFps = 240;
 // on the GRID validation folds (bench/synthesis_accuracy --voice-only, "with the transcript, regressed lips mixed
 // in", pooled speech height r traj / shown): 0 (units alone) 0.743 / 0.726, 0.2 0.760 / 0.737, 0.3 0.763 / 0.738,
 // 0.4 0.763 / 0.737, 0.5 0.758 / 0.733, 0.7 0.737 / 0.717; s3 left out 0.640 -> 0.710, s1's held-out sentences
-// 0.819 -> 0.822. A regression on the aligned phones as well (--set transcript_features=2) does better on GRID, 0.774 /
-// 0.752 at 0.5, but worse on speech unlike GRID's (bench/mocha_lips.py: 0.453 against 0.531 here; the units alone
-// 0.240): windows of aligned phones learn GRID's 51 words, not lips in general.
+// 0.819 -> 0.822 (the model of 16 instances a key; with 32 a key and r rounded, 0.2 / 0.3 / 0.4: 0.768 / 0.745, 0.774 /
+// 0.747, 0.769 / 0.741, the units alone 0.757 / 0.752). A regression on the aligned phones as well (--set transcript_features=2)
+// does better on GRID, 0.774 / 0.752 at 0.5, but worse on speech unlike GRID's (bench/mocha_lips.py: 0.453 against 0.531 here;
+// the units alone 0.240): windows of aligned phones learn GRID's 51 words, not lips in general.
 inline constexpr double kTranscriptRegressionWeight = 0.3;
 
 struct SynthesisOptions {

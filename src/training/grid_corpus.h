@@ -7,7 +7,6 @@
 // speakers no model has seen: each speaker but s1 (grid_fold_speakers) is held out in turn, validated by a model
 // trained on the rest (grid_training_without). (data/grid-eval is reserved for final measurement and is never
 // read here.)
-#include <array>
 #include <filesystem>
 #include <string>
 #include <string_view>

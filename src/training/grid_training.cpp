@@ -21,8 +21,4 @@ AlignedGridCorpus align_grid_corpus(const std::filesystem::path& grid_dir, GridS
   return corpus;
 }
 
-UnitModel train_grid_model(const std::filesystem::path& grid_dir, const Progress& progress) {
-  return train_model(align_grid_corpus(grid_dir, GridSplit::Training, progress).utterances);
-}
-
 }  // namespace vocalip

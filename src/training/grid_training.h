@@ -29,7 +29,4 @@ struct AlignedGridCorpus {
 // Throws Error naming the utterance if one cannot be read or aligned at all.
 AlignedGridCorpus align_grid_corpus(const std::filesystem::path& grid_dir, GridSplit split, const Progress& progress = {});
 
-// The default model (data/model/default.vocalip): train_model over the aligned training split, default options.
-UnitModel train_grid_model(const std::filesystem::path& grid_dir, const Progress& progress = {});
-
 }  // namespace vocalip
