@@ -79,3 +79,11 @@ endif()
 add_test(NAME InstalledLibrary
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} "${VOCALIP_INSTALL_TEST_CFLAGS}")
 set_tests_properties(InstalledLibrary PROPERTIES TIMEOUT 300)
+# The Python binding (integrations/python/vocalip.py, ctypes) on the built library; not in the sanitizer build, whose
+# library Python cannot load without the sanitizer's runtime first.
+find_program(VOCALIP_PYTHON3 python3)
+if(VOCALIP_PYTHON3 AND NOT VOCALIP_SANITIZE)
+  add_test(NAME PythonBinding COMMAND ${VOCALIP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/vocalip_python_test.py
+                                      ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(PythonBinding PROPERTIES TIMEOUT 300)
+endif()

@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <vector>
 
 #include "audio/audio.h"
@@ -167,6 +168,23 @@ TEST(CApi, AnimatesTheVoiceAloneAndTheTextAlone) {
   AnimationPtr japanese(vocalip_animate_file(context.get(), nullptr, &params));
   ASSERT_TRUE(japanese) << vocalip_last_error(context.get());
   EXPECT_STREQ(vocalip_animation_phone(japanese.get(), 1, nullptr, nullptr), "k");
+}
+
+TEST(CApi, ContextsOnThreadsOfTheirOwnAgree) {
+  const std::string text = example_text();
+  vocalip_params params = vocalip_default_params();
+  params.text = text.c_str();
+  std::vector<std::vector<float>> results(2);
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < results.size(); ++i)
+    threads.emplace_back([&, i] {
+      Context context(vocalip_context_new(nullptr, nullptr, 0));
+      AnimationPtr animation(vocalip_animate_file(context.get(), kExampleAudio.c_str(), &params));
+      if (animation) results[i] = all_weights(animation.get());
+    });
+  for (std::thread& t : threads) t.join();
+  ASSERT_FALSE(results[0].empty());
+  EXPECT_EQ(results[0], results[1]);
 }
 
 TEST(CApi, StreamsTheFramesOfTheCppStream) {
