@@ -3,7 +3,7 @@
 // Prints one table; every row comes from this one run.
 //
 //   synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE]
-//                      [--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live | --only-live]]
+//                      [--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live | --only-live]] [--dump-frames FILE]
 //
 // --voice-only adds the validation sets' lips from their audio alone: offline by the lip regression on phone
 // posteriors (as `vocalip animate AUDIO`; each fold's regression learnt without its left-out speaker), by the expected
@@ -47,6 +47,10 @@
 // its utterances that kept their video, lips captured by vocalip, timelines aligned from the video's audio; refused
 // with --set (that set never chooses parameters). With --grid-adapt too, a speaker of both is also measured with the
 // default model adapted to every one of their --grid-adapt videos.
+//
+// --dump-frames FILE writes this method's every scored frame of the validation sets (never the evaluation set's) as
+// TSV: set, utterance, time, phone, lip group, whether a speech frame, measured width and height, the trajectory's,
+// what the weights show; for looking into where the estimate misses (the speaker's normalisation, not z-scored).
 //
 // --timeline-cache DIR keeps the aligned timelines as JSON labels in DIR and reuses them (for repeated runs; delete
 // DIR when the aligner changes).
@@ -109,6 +113,21 @@ struct Scores {
 
 bool is_bilabial(const Timeline& t, size_t i) { return lip_group(t, i) == "bilabial"; }
 
+void dump_frames(const std::string& set, const Utterance& u, const Estimate& e, std::FILE* out) {
+  const Timeline& t = u.data.timeline;
+  size_t segment = 0;
+  for (size_t k = 0; k < u.measured.times.size(); ++k) {
+    const double time = u.measured.times[k];
+    if (!u.measured.valid[k] || time < t.segments.front().start || time > t.segments.back().end) continue;
+    while (segment + 1 < t.segments.size() && t.segments[segment].end <= time) ++segment;
+    const LipSample m = u.measured.lips[k], traj = e.trajectory(time), shown = e.shown(time);
+    std::fprintf(out, "%s\t%s\t%.4f\t%s\t%s\t%d\t%.4f\t%.4f\t%.4f\t%.4f\t%.4f\t%.4f\n", set.c_str(), u.data.id.c_str(), time,
+                 t.segments[segment].phone.c_str(), lip_group(t, segment).c_str(),
+                 int(time >= u.speech_begin && time <= u.speech_end), m.width, m.height, traj.width, traj.height, shown.width,
+                 shown.height);
+  }
+}
+
 void score(const Utterance& u, const Estimate& e, Scores& s) {
   const Timeline& t = u.data.timeline;
   const double begin = t.segments.front().start, end = t.segments.back().end;
@@ -169,7 +188,7 @@ std::vector<T> half(const std::vector<T>& all, int which) {
 
 int main(int argc, char** argv) {
   std::filesystem::path grid = std::filesystem::path(VOCALIP_SHARED_DATA_DEFAULT) / "grid", cache, evaluation, adaptation_dir,
-                        compare_model;
+                        compare_model, dump_path;
   std::vector<std::string> settings;
   bool voice_only = false, live = true, only_live = false;
   for (int i = 1; i < argc; ++i) {
@@ -186,6 +205,8 @@ int main(int argc, char** argv) {
       adaptation_dir = argv[++i];
     else if (arg == "--grid-eval" && i + 1 < argc)
       evaluation = argv[++i];
+    else if (arg == "--dump-frames" && i + 1 < argc)
+      dump_path = argv[++i];
     else if (arg == "--voice-only")
       voice_only = true;
     else if (arg == "--no-live")
@@ -194,7 +215,7 @@ int main(int argc, char** argv) {
       voice_only = only_live = true;
     else {
       std::cerr << "usage: synthesis_accuracy [--grid DIR] [--timeline-cache DIR] [--set NAME=VALUE ...] [--compare-model FILE] "
-                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live | --only-live]]\n";
+                   "[--grid-adapt DIR] [--grid-eval DIR] [--voice-only [--no-live | --only-live]] [--dump-frames FILE]\n";
       return 2;
     }
   }
@@ -542,6 +563,12 @@ int main(int argc, char** argv) {
     std::map<std::string, std::map<std::string, std::vector<const Samples*>>> pools;  // pool -> method -> parts
     std::vector<std::string> pool_order;
     std::vector<std::unique_ptr<Scores>> kept;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> dump(nullptr, std::fclose);
+    if (!dump_path.empty()) {
+      dump.reset(std::fopen(dump_path.c_str(), "w"));
+      if (!dump) throw Error("cannot write " + dump_path.string());
+      std::fprintf(dump.get(), "set\tutterance\ttime\tphone\tgroup\tspeech\twidth\theight\ttraj_width\ttraj_height\tshown_width\tshown_height\n");
+    }
     for (const Set& set : sets) {
       if (!pools.count(set.pool)) pool_order.push_back(set.pool);
       for (const Method& method : methods) {
@@ -553,7 +580,11 @@ int main(int argc, char** argv) {
           continue;
         auto s = std::make_unique<Scores>();
         try {
-          for (const Utterance& u : set.utterances) score(u, method.run(u.data.timeline, *set.model), *s);
+          for (const Utterance& u : set.utterances) {
+            const Estimate e = method.run(u.data.timeline, *set.model);
+            score(u, e, *s);
+            if (dump && set.pool == "validation" && method.name == "this method") dump_frames(set.name, u, e, dump.get());
+          }
         } catch (const Error& e) {  // a model of little data may lack a vowel: a
                                     // row of its own, not the end of the run
           std::printf("| %s | %s | cannot synthesise: %s |\n", set.name.c_str(), method.name.c_str(), e.what());
