@@ -170,6 +170,42 @@ TEST(CApi, AnimatesTheVoiceAloneAndTheTextAlone) {
   EXPECT_STREQ(vocalip_animation_phone(japanese.get(), 1, nullptr, nullptr), "k");
 }
 
+TEST(CApi, ReportsProgressAndStopsWhenAsked) {
+  Context context = built_in_context();
+  const std::string text = example_text();
+  for (const char* with_text : {text.c_str(), static_cast<const char*>(nullptr)}) {
+    struct Log {
+      std::vector<double> done;
+      int stop_at = -1;  // the call that asks to stop
+    } log;
+    vocalip_params params = vocalip_default_params();
+    params.text = with_text;
+    params.user = &log;
+    params.progress = [](double done, void* user) {
+      Log& log = *static_cast<Log*>(user);
+      log.done.push_back(done);
+      return int(log.done.size()) - 1 == log.stop_at ? 1 : 0;
+    };
+    AnimationPtr whole(vocalip_animate_file(context.get(), kExampleAudio.c_str(), &params));
+    ASSERT_TRUE(whole) << vocalip_last_error(context.get());
+    ASSERT_GE(log.done.size(), 3u);  // the 8 s example: every 5 s of each stage and the end
+    EXPECT_GE(log.done.front(), 0.0);
+    EXPECT_TRUE(std::is_sorted(log.done.begin(), log.done.end()));
+    EXPECT_EQ(log.done.back(), 1.0);
+    EXPECT_LT(log.done[log.done.size() - 2], 1.0);
+
+    // Stopped at the first report: the call fails, and the context animates the next call as if nothing happened.
+    log = {{}, 0};
+    EXPECT_EQ(vocalip_animate_file(context.get(), kExampleAudio.c_str(), &params), nullptr);
+    EXPECT_NE(std::string(vocalip_last_error(context.get())).find("cancelled"), std::string::npos);
+    EXPECT_EQ(log.done.size(), 1u);
+    log = {};
+    AnimationPtr again(vocalip_animate_file(context.get(), kExampleAudio.c_str(), &params));
+    ASSERT_TRUE(again) << vocalip_last_error(context.get());
+    EXPECT_EQ(all_weights(again.get()), all_weights(whole.get()));
+  }
+}
+
 TEST(CApi, ContextsOnThreadsOfTheirOwnAgree) {
   const std::string text = example_text();
   vocalip_params params = vocalip_default_params();

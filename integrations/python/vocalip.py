@@ -19,8 +19,12 @@ class Error(Exception):
     pass
 
 
-class _Params(ctypes.Structure):
-    _fields_ = [("text", ctypes.c_char_p), ("lang", ctypes.c_char_p), ("fps", ctypes.c_double)]
+_PROGRESS = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double, ctypes.c_void_p)
+
+
+class _Params(ctypes.Structure):  # vocalip_params, field for field
+    _fields_ = [("text", ctypes.c_char_p), ("lang", ctypes.c_char_p), ("fps", ctypes.c_double),
+                ("progress", _PROGRESS), ("user", ctypes.c_void_p)]
 
 
 def _load():
@@ -53,8 +57,10 @@ _lib = _load()
 version = _lib.vocalip_version().decode()
 
 
-def _params(text, lang, fps):
-    return _Params(text.encode() if text else None, lang.encode(), float(fps))
+def _params(text, lang, fps, progress):
+    """The C parameters, and the callback object that must live as long as the call."""
+    callback = _PROGRESS(lambda done, _user: 1 if progress(done) else 0) if progress else _PROGRESS()
+    return _Params(text.encode() if text else None, lang.encode(), float(fps), callback, None), callback
 
 
 class Animation:
@@ -101,19 +107,20 @@ class Context:
     def _error(self):
         return _lib.vocalip_last_error(self._handle).decode()
 
-    def animate(self, audio_path=None, text=None, lang="auto", fps=30):
-        """An audio file with its transcript; without text the phones are recognised; without audio, text alone."""
-        params = _params(text, lang, fps)
+    def animate(self, audio_path=None, text=None, lang="auto", fps=30, progress=None):
+        """An audio file with its transcript; without text the phones are recognised; without audio, text alone.
+        progress(done), done from 0 to 1, is called as it works; a true return value stops it (Error "cancelled")."""
+        params, _callback = _params(text, lang, fps, progress)
         handle = _lib.vocalip_animate_file(self._handle, os.fsencode(audio_path) if audio_path else None,
                                            ctypes.byref(params))
         if not handle:
             raise Error(self._error())
         return Animation(self, handle)
 
-    def animate_samples(self, samples, sample_rate, channels=1, text=None, lang="auto", fps=30):
-        """Interleaved float samples in [-1, 1] (any sequence of numbers)."""
+    def animate_samples(self, samples, sample_rate, channels=1, text=None, lang="auto", fps=30, progress=None):
+        """Interleaved float samples in [-1, 1] (any sequence of numbers); progress as animate's."""
         buffer = (ctypes.c_float * len(samples))(*samples)
-        params = _params(text, lang, fps)
+        params, _callback = _params(text, lang, fps, progress)
         handle = _lib.vocalip_animate_samples(self._handle, buffer, len(samples) // channels, channels, sample_rate,
                                               ctypes.byref(params))
         if not handle:

@@ -8,6 +8,9 @@
 #include "align/phone_classes.h"
 
 namespace vocalip {
+namespace {
+constexpr size_t kProgressEveryFrames = 500;  // frames (5 s of audio) between progress reports
+}  // namespace
 
 namespace align {
 
@@ -44,7 +47,7 @@ struct PhonePosteriorScorer::Impl {
 PhonePosteriorScorer::PhonePosteriorScorer(const AlignerOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 PhonePosteriorScorer::~PhonePosteriorScorer() = default;
 
-FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale) {
+FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale, const Progress& progress) {
   std::optional<Audio> resampled;  // the input itself at 16 kHz: no copy
   if (input.sample_rate != kAlignSampleRate && !input.samples.empty())
     resampled = to_mono_resampled(input.samples, 1, input.sample_rate);
@@ -70,14 +73,21 @@ FramePosteriors PhonePosteriorScorer::score(const Audio& input, double scale) {
     impl_->model.score(
         std::span<const float>(audio.samples).subspan(start, length),
         [&]() -> const std::vector<int>& { return impl_->classes.senones; },
-        [&](const std::int16_t* costs) { impl_->classes.append_posteriors(costs, scale, out.values); });
+        [&](const std::int16_t* costs) {
+          impl_->classes.append_posteriors(costs, scale, out.values);
+          if (progress && out.frames() % kProgressEveryFrames == 0)
+            progress(std::min(1.0, double(out.frames()) * align::kFrameSeconds / audio.duration()));
+        });
   }
+  if (progress) progress(1.0);
   return out;
 }
 
-std::optional<FramePosteriors> transcript_lip_posteriors(const Audio& audio, Language language, PhonePosteriorScorer* scorer) {
+std::optional<FramePosteriors> transcript_lip_posteriors(const Audio& audio, Language language, PhonePosteriorScorer* scorer,
+                                                         const Progress& progress) {
   if (language != Language::English || audio.samples.empty()) return std::nullopt;
-  return scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
+  return scorer ? scorer->score(audio, kPosteriorScale, progress)
+                : PhonePosteriorScorer().score(audio, kPosteriorScale, progress);
 }
 
 }  // namespace vocalip

@@ -25,8 +25,9 @@ class PhonePosteriorScorer {
   explicit PhonePosteriorScorer(const AlignerOptions& options = {});  // loads the acoustic model; throws Error
   ~PhonePosteriorScorer();
 
-  // Audio at another rate than 16 kHz is resampled. Empty audio gives no frames.
-  FramePosteriors score(const Audio& audio, double scale = kPosteriorScale);
+  // Audio at another rate than 16 kHz is resampled. Empty audio gives no frames. progress: the share of the audio
+  // scored, every 5 s of it and at the end (it may throw to stop the scoring).
+  FramePosteriors score(const Audio& audio, double scale = kPosteriorScale, const Progress& progress = {});
 
  private:
   struct Impl;
@@ -37,6 +38,6 @@ class PhonePosteriorScorer {
 // transcript_regression_weight): English audio only (the regression is learnt on English); none for Japanese or
 // empty audio. scorer: one to reuse (null: a new one). Throws Error as the scorer's constructor does.
 std::optional<FramePosteriors> transcript_lip_posteriors(const Audio& audio, Language language,
-                                                         PhonePosteriorScorer* scorer = nullptr);
+                                                         PhonePosteriorScorer* scorer = nullptr, const Progress& progress = {});
 
 }  // namespace vocalip

@@ -26,7 +26,12 @@ VoiceOnlyPhones voice_only_phones(const Audio& input, Language language, bool fo
     return out;
   }
   if (input.samples.empty() || input.sample_rate <= 0) throw Error("the audio is empty: there is nothing to recognise");
-  FramePosteriors posteriors = scorer ? scorer->score(audio) : PhonePosteriorScorer().score(audio);
+  // The scoring is nearly all of the work: its progress, less the end, which comes after the search below.
+  const Progress scoring = [&](double done) {
+    if (progress) progress(std::min(done, 0.99));
+  };
+  FramePosteriors posteriors =
+      scorer ? scorer->score(audio, kPosteriorScale, scoring) : PhonePosteriorScorer().score(audio, kPosteriorScale, scoring);
   bool unsure = false;
   if (language == Language::English) {
     // A loop over the posteriors; its phones are also the better phones for `align` (bench/recognised_phones.py: more

@@ -90,9 +90,15 @@ const vocalip_params& params_or_default(const vocalip_params* params, vocalip_pa
 vocalip_animation* animate(vocalip_context* context, const Audio* audio, const vocalip_params& params) {
   check_fps(params.fps);
   choose_language(lang_of(params), "");  // an unknown lang is refused before any work
+  Progress progress;
+  if (params.progress)
+    progress = [&params](double done) {
+      if (params.progress(done, params.user) != 0) throw Error("cancelled (the progress callback asked to stop)");
+    };
   auto result = std::make_unique<vocalip_animation>();
   result->animation = animate_utterance(audio, transcript_of(params), lang_of(params), params.fps, *context->resources,
-                                        context->worker, &result->warning);
+                                        context->worker, &result->warning, progress);
+  if (progress) progress(1.0);
   return result.release();
 }
 
@@ -140,7 +146,7 @@ const char* vocalip_last_error(const vocalip_context* context) {
   return context ? context->last_error.c_str() : "no context (vocalip_context_new failed?)";
 }
 
-vocalip_params vocalip_default_params(void) { return {nullptr, "auto", 30.0}; }
+vocalip_params vocalip_default_params(void) { return {nullptr, "auto", 30.0, nullptr, nullptr}; }
 
 vocalip_animation* vocalip_animate_file(vocalip_context* context, const char* audio_path, const vocalip_params* params) {
   return guarded(context, static_cast<vocalip_animation*>(nullptr), [&] {

@@ -57,9 +57,13 @@ typedef struct {
   const char* lang; /* "en", "ja" or "auto" (NULL: auto, Japanese when the text has kana or kanji; without a text,
                        auto recognises English phones) */
   double fps;       /* frames per second of the animation (and of a stream), 1 to 240 */
+  /* Called as an animate call works, on its thread: done from 0 to 1, about every 5 s of audio and at the end.
+   * Return nonzero to stop: the call then fails with "cancelled". NULL: none. user is handed to it. */
+  int (*progress)(double done, void* user);
+  void* user;
 } vocalip_params;
 
-/* text NULL, lang "auto", fps 30. */
+/* text NULL, lang "auto", fps 30, no progress. */
 VOCALIP_API vocalip_params vocalip_default_params(void);
 
 /* An audio file (anything libsndfile reads: WAV, FLAC, OGG, ..., any rate and channels). audio_path NULL: timing

@@ -97,7 +97,13 @@ std::string line_content_hash(const BatchLine& line, const BatchResources& resou
 }
 
 Animation animate_utterance(const Audio* audio, const std::optional<std::string>& transcript_text, const std::string& lang,
-                            double fps, const BatchResources& resources, LineWorker& worker, std::string* warning) {
+                            double fps, const BatchResources& resources, LineWorker& worker, std::string* warning,
+                            const Progress& progress) {
+  // Each stage's share of the whole: on one core alignment takes about 0.005 of real time, the posteriors 0.008.
+  auto part = [&progress](double from, double to) -> Progress {
+    if (!progress) return {};
+    return [&progress, from, to](double done) { progress(from + (to - from) * done); };
+  };
   auto scorer = [&worker](Language language) {  // English audio's posteriors, with or without a transcript
     if (language == Language::English && !worker.scorer) worker.scorer = std::make_unique<PhonePosteriorScorer>();
     return worker.scorer.get();
@@ -105,7 +111,8 @@ Animation animate_utterance(const Audio* audio, const std::optional<std::string>
   if (audio && !transcript_text) {
     // Without text there is no script to tell the language by: auto recognises English phones.
     const Language language = choose_language(lang, "");
-    VoiceOnlyPhones phones = voice_only_phones(*audio, language, true, {}, scorer(language));  // as `vocalip animate AUDIO`
+    VoiceOnlyPhones phones =
+        voice_only_phones(*audio, language, true, part(0, 0.95), scorer(language));  // as `vocalip animate AUDIO`
     for (const std::string& w : phones.warnings)
       if (warning) *warning += (warning->empty() ? "" : "; ") + w;
     return animation_of(std::move(phones.timeline), audio->duration(), fps, resources,
@@ -121,9 +128,10 @@ Animation animate_utterance(const Audio* audio, const std::optional<std::string>
     return animation_of(std::move(timeline), duration, fps, resources);
   }
   if (!worker.aligner) worker.aligner = std::make_unique<Aligner>();
-  Timeline timeline = worker.aligner->align(*audio, transcript);
+  const bool english = language == Language::English;
+  Timeline timeline = worker.aligner->align(*audio, transcript, part(0, english ? 0.35 : 0.95));
   // As `vocalip animate AUDIO --text ...`: English audio's posteriors give the voice's share of the lips.
-  std::optional<FramePosteriors> posteriors = transcript_lip_posteriors(*audio, language, scorer(language));
+  std::optional<FramePosteriors> posteriors = transcript_lip_posteriors(*audio, language, scorer(language), part(0.35, 0.95));
   if (warning && timeline.low_confidence) *warning = "the audio matches the transcript poorly";
   return animation_of(std::move(timeline), audio->duration(), fps, resources, posteriors ? &*posteriors : nullptr);
 }

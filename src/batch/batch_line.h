@@ -64,8 +64,10 @@ struct LineWorker {
 // second, with the worker's models. warning is set (one line) where `vocalip animate` warns: the audio matches the
 // transcript poorly, or, without a transcript, it is narrow band or most of its sound is not heard as speech (both:
 // joined by "; "). Throws Error with a one-line reason.
+// progress: the share done, from 0 to 1 (it may throw to stop the work).
 Animation animate_utterance(const Audio* audio, const std::optional<std::string>& transcript, const std::string& lang, double fps,
-                            const BatchResources& resources, LineWorker& worker, std::string* warning = nullptr);
+                            const BatchResources& resources, LineWorker& worker, std::string* warning = nullptr,
+                            const Progress& progress = {});
 
 // The output file's contents, exactly as `vocalip animate` writes them for the same inputs (animate_utterance, then
 // the line's format).

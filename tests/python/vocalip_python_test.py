@@ -67,6 +67,15 @@ class PythonBinding(unittest.TestCase):
             for x, y in zip(a, b):
                 self.assertEqual(x, y)
 
+    def test_progress_and_cancel(self):
+        done = []
+        self.lips.animate(AUDIO, text=TEXT, progress=done.append)
+        self.assertGreaterEqual(len(done), 3)
+        self.assertEqual(done, sorted(done))
+        self.assertEqual(done[-1], 1.0)
+        with self.assertRaisesRegex(vocalip.Error, "cancelled"):
+            self.lips.animate(AUDIO, text=TEXT, progress=lambda d: True)
+
     def test_text_alone_and_errors(self):
         animation = self.lips.animate(text="こんにちは")
         self.assertEqual(animation.phones[1][0], "k")
