@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -262,6 +263,27 @@ TEST(CApi, StreamsTheFramesOfTheCppStream) {
   EXPECT_EQ(vocalip_stream_push(stream.get(), pcm.data(), 160), -1);
   EXPECT_NE(std::string(vocalip_last_error(context.get())).find("finished"), std::string::npos);
   EXPECT_EQ(vocalip_stream_finish(stream.get()), -1);
+}
+
+TEST(CApi, AStreamWithoutTextWarnsOfNoiseAsTheCommandLineDoes) {
+  Context context = built_in_context();
+  auto warning_of = [&](const std::vector<std::int16_t>& pcm) {
+    StreamPtr stream(vocalip_stream_new(context.get(), nullptr, 0.15));  // no transcript
+    EXPECT_TRUE(stream) << vocalip_last_error(context.get());
+    if (!stream) return std::string("no stream");
+    for (size_t at = 0; at < pcm.size(); at += 1600)
+      EXPECT_GE(vocalip_stream_push(stream.get(), pcm.data() + at, std::min<size_t>(1600, pcm.size() - at)), 0);
+    EXPECT_GE(vocalip_stream_finish(stream.get()), 0);
+    return std::string(vocalip_stream_warning(stream.get()));
+  };
+  EXPECT_EQ(warning_of(to_pcm16(load_audio(kExampleAudio).samples)), "");  // clean speech
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> uniform(-0.5f, 0.5f);
+  std::vector<float> noise(16000 * 4);
+  for (float& v : noise) v = uniform(random);
+  const std::string warning = warning_of(to_pcm16(noise));
+  EXPECT_NE(warning.find("not heard as speech"), std::string::npos) << warning;
+  EXPECT_EQ(warning.find('\n'), std::string::npos);
 }
 
 TEST(CApi, BadInputIsRefusedWithOneLineAndNothingWritten) {

@@ -21,6 +21,7 @@
 #include "export/exporter.h"
 #include "model/default_model.h"
 #include "model/model_file.h"
+#include "stream/stream_warnings.h"
 #include "stream/streaming_lip_sync.h"
 #include "synth/synthesize.h"
 #include "text/transcript.h"
@@ -45,7 +46,9 @@ struct vocalip_animation {
 struct vocalip_stream {
   vocalip_context* context;
   vocalip::StreamingLipSync sync;
+  std::unique_ptr<vocalip::StreamWarnings> warnings;  // without a transcript
   std::deque<vocalip_frame> ready;
+  std::string warning;
   bool finished = false;
 };
 
@@ -106,6 +109,10 @@ void copy_frame(const StreamFrame& in, vocalip_frame& out) {
   out.time = in.time;
   for (int t = 0; t < VOCALIP_TARGETS; ++t) out.weights[t] = t < int(in.weights.size()) ? float(in.weights[size_t(t)]) : 0.0f;
   out.width = float(in.lip.width), out.height = float(in.lip.height);
+}
+
+void add_warnings(vocalip_stream& stream, const std::vector<std::string>& lines) {
+  for (const std::string& line : lines) stream.warning += (stream.warning.empty() ? "" : "; ") + line;
 }
 
 int queue(vocalip_stream& stream, const std::vector<StreamFrame>& frames) {
@@ -249,12 +256,12 @@ vocalip_stream* vocalip_stream_new(vocalip_context* context, const vocalip_param
     const UnitModel& model = context->resources->model();
     if (!text) {
       options.recognised_language = choose_language(lang, "");
-      return new vocalip_stream{context, StreamingLipSync(model, options), {}};
+      return new vocalip_stream{context, StreamingLipSync(model, options), std::make_unique<StreamWarnings>(options.aligner)};
     }
     const Language language = choose_language(lang, *text);
     const Transcript transcript =
         language == Language::Japanese ? context->resources->japanese().read(*text) : context->resources->english().read(*text);
-    return new vocalip_stream{context, StreamingLipSync(model, transcript, options), {}};
+    return new vocalip_stream{context, StreamingLipSync(model, transcript, options), nullptr};
   });
 }
 
@@ -263,7 +270,10 @@ int vocalip_stream_push(vocalip_stream* stream, const int16_t* samples, size_t c
   return guarded(stream->context, -1, [&] {
     if (stream->finished) throw Error("the stream has finished; start a new one for more audio");
     if (!samples && count) throw Error("no samples (a null pointer with a count)");
-    return queue(*stream, stream->sync.push(std::span<const std::int16_t>(samples, count)));
+    const std::span<const std::int16_t> piece(samples, count);
+    const int ready = queue(*stream, stream->sync.push(piece));
+    if (stream->warnings) add_warnings(*stream, stream->warnings->push(piece));
+    return ready;
   });
 }
 
@@ -272,9 +282,12 @@ int vocalip_stream_finish(vocalip_stream* stream) {
   return guarded(stream->context, -1, [&] {
     if (stream->finished) throw Error("the stream has finished already");
     stream->finished = true;
+    if (stream->warnings) add_warnings(*stream, stream->warnings->finish());
     return queue(*stream, stream->sync.finish());
   });
 }
+
+const char* vocalip_stream_warning(const vocalip_stream* stream) { return stream ? stream->warning.c_str() : ""; }
 
 size_t vocalip_stream_read(vocalip_stream* stream, vocalip_frame* frames, size_t max) {
   if (!stream || !frames) return 0;

@@ -112,6 +112,9 @@ VOCALIP_API vocalip_stream* vocalip_stream_new(vocalip_context* context, const v
 VOCALIP_API int vocalip_stream_push(vocalip_stream* stream, const int16_t* samples, size_t count);
 /* The audio has ended: the rest of the frames become ready. Returns how many are ready, or -1. Once. */
 VOCALIP_API int vocalip_stream_finish(vocalip_stream* stream);
+/* Without a transcript: what `vocalip stream` warns of once it has heard the first 3 s (narrow-band audio; sound
+ * mostly not heard as speech), one line, "; " between two; "" while there is none (and always with a transcript). */
+VOCALIP_API const char* vocalip_stream_warning(const vocalip_stream* stream);
 /* Takes up to max ready frames, in order, into frames; returns how many it took. */
 VOCALIP_API size_t vocalip_stream_read(vocalip_stream* stream, vocalip_frame* frames, size_t max);
 VOCALIP_API void vocalip_stream_free(vocalip_stream* stream);

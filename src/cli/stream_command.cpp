@@ -8,21 +8,17 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <future>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "align/phone_posteriors.h"
-#include "align/phone_recognition.h"
-#include "align/recognition_confidence.h"
 #include "audio/audio.h"
 #include "cli/commands.h"
 #include "core/error.h"
+#include "stream/stream_warnings.h"
 #include "stream/streaming_lip_sync.h"
 #include "stream/vmc_sender.h"
 
@@ -38,13 +34,6 @@ struct StreamCommandOptions {
   std::string vmc;
   std::string vmc_names = "vrm0";
 };
-
-// Without a transcript, the first seconds of the stream say whether it is narrow band (telephone audio) and whether
-// its sound is mostly not speech (music, noise: recognition_confidence.h), as `animate AUDIO` judges a whole file:
-// warned once, on stderr, when they have been heard (or at the end). The second check scores their phone posteriors
-// once more, as `animate` does (about 0.03 s of CPU, once, beside the stream): the live ones of the first seconds hear
-// loud noise as speech, where a whole recording's do not.
-constexpr double kCheckSeconds = 3;
 
 void write_frames(const std::vector<StreamFrame>& frames, const std::vector<std::string>& targets, bool csv, VmcSender* vmc) {
   for (const StreamFrame& f : frames) {
@@ -87,24 +76,11 @@ int run_stream(const StreamCommandOptions& options) {
     std::printf(",width,height\n");
     std::fflush(stdout);
   }
-  Audio heard;  // the first kCheckSeconds, while the checks wait for them
-  bool checked = with_text;
-  // The second check runs beside the stream, on a thread of its own (loading its scorer there too), so that no piece
-  // waits for its 0.03 s; its warning is written when it is done (at the latest before the last frames).
-  std::future<bool> unsure;
-  auto warn_if_unsure = [&](bool wait) {
-    if (!unsure.valid() || (!wait && unsure.wait_for(std::chrono::seconds(0)) != std::future_status::ready)) return;
-    if (unsure.get()) warn(kUnsureRecognitionWarning, false);
-  };
-  auto check = [&] {
-    if (checked) return;
-    heard.samples.resize(std::min(heard.samples.size(), size_t(kCheckSeconds * kAlignSampleRate)));  // however it is cut
-    if (narrow_band(heard)) warn(kNarrowBandWarning, false);
-    unsure = std::async(std::launch::async, [aligner = stream_options.aligner, audio = std::move(heard)] {
-      return recognition_unsure(audio, PhonePosteriorScorer(aligner).score(audio));
-    });
-    checked = true;
-    heard.samples = {};
+  // Without a transcript: the warnings of the stream's first seconds (stream/stream_warnings.h), on stderr, once each.
+  std::optional<StreamWarnings> warnings;
+  if (!with_text) warnings.emplace(stream_options.aligner);
+  auto warn_all = [](const std::vector<std::string>& lines) {
+    for (const std::string& line : lines) warn(line, false);
   };
   std::vector<unsigned char> bytes(8192);
   std::vector<std::int16_t> samples;
@@ -124,17 +100,12 @@ int run_stream(const StreamCommandOptions& options) {
       odd = !odd;
     }
     write_frames(sync.push(samples), targets, csv, vmc ? &*vmc : nullptr);
-    if (!checked) {
-      for (std::int16_t v : samples) heard.samples.push_back(float(v) / 32768.0f);
-      if (heard.duration() >= kCheckSeconds) check();
-    }
-    warn_if_unsure(false);
+    if (warnings) warn_all(warnings->push(samples));
   }
   if (odd) throw Error("the input ended in the middle of a sample (an odd number of bytes): stream reads 16-bit PCM, s16le");
   if (sync.received_seconds() == 0)
     throw Error("no audio on stdin; pipe in raw 16 kHz mono s16le PCM, e.g. ffmpeg -i line.wav -f s16le -ar 16000 -ac 1 -");
-  check();
-  warn_if_unsure(true);
+  if (warnings) warn_all(warnings->finish());
   write_frames(sync.finish(), targets, csv, vmc ? &*vmc : nullptr);
   return 0;
 }
