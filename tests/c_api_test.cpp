@@ -344,6 +344,11 @@ TEST(CApi, BadInputIsRefusedWithOneLineAndNothingWritten) {
   EXPECT_EQ(vocalip_animation_save(context.get(), animation.get(), nullptr, nullptr), -1);
   EXPECT_EQ(vocalip_stream_new(context.get(), &params, 5), nullptr);  // look-ahead beyond 2 s
   expect_reason("look");
+  EXPECT_EQ(vocalip_stream_new(context.get(), &params, std::nan("")), nullptr);
+  expect_reason("look");
+  params.fps = std::nan("");
+  EXPECT_EQ(vocalip_animate_file(context.get(), nullptr, &params), nullptr);
+  expect_reason("fps");
 
   // Null handles are refused, not dereferenced.
   EXPECT_EQ(vocalip_animate_file(nullptr, kExampleAudio.c_str(), nullptr), nullptr);

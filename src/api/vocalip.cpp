@@ -67,8 +67,10 @@ Result guarded(vocalip_context* context, Result failed, Body&& body) {
     context->last_error = "out of memory";
   } catch (const std::exception& e) {
     context->last_error = e.what();
+  } catch (...) {  // nothing may cross into C
+    context->last_error = "internal error of an unknown kind";
   }
-  if (context->last_error.empty()) context->last_error = "unknown error";
+  if (context->last_error.empty()) context->last_error = "internal error without a message";
   return failed;
 }
 
@@ -138,6 +140,8 @@ vocalip_context* vocalip_context_new(const char* model_path, char* error, size_t
     reason = "out of memory";
   } catch (const std::exception& e) {
     reason = e.what();
+  } catch (...) {
+    reason = "internal error of an unknown kind";
   }
   if (error && error_size) {
     const size_t n = std::min(reason.size(), error_size - 1);
