@@ -163,6 +163,7 @@ configure_file(${CMAKE_SOURCE_DIR}/cmake/vocalip.pc.in ${CMAKE_BINARY_DIR}/vocal
 install(TARGETS vocalip vocalip_shared)
 install(FILES ${CMAKE_SOURCE_DIR}/src/api/vocalip.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_BINARY_DIR}/vocalip.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES ${CMAKE_SOURCE_DIR}/integrations/python/vocalip.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vocalip/python)
 install(TARGETS vocalip_cli vocalip_capture_plugin vocalip_render_plugin vocalip_view_plugin
         LIBRARY DESTINATION ${VOCALIP_PLUGIN_INSTALL_DIR})
 

@@ -19,6 +19,11 @@ cmp "$prefix/c.vmd" "$prefix/cli.vmd"
 # A bad input: one line on stderr, exit 1, nothing written.
 if LD_LIBRARY_PATH="$libdir" "$prefix/animate" /no/such.wav - "$prefix/bad.json" 2>"$prefix/err.txt"; then exit 1; fi
 [ "$(wc -l <"$prefix/err.txt")" -eq 1 ] && grep -q "/no/such.wav" "$prefix/err.txt" && [ ! -e "$prefix/bad.json" ]
+# The Python binding, installed beside the rest, reads the installed library.
+if command -v python3 >/dev/null && [ -z "$cflags" ]; then
+  VOCALIP_LIBRARY="$libdir/libvocalip.so.0" PYTHONPATH="$prefix/share/vocalip/python" \
+    python3 -c "import vocalip; a = vocalip.Context().animate(text='hello'); assert len(a.weights) > 10, a.weights"
+fi
 # The C API alone is exported.
 others=$(nm -D --defined-only "$libdir/libvocalip.so" | awk '{print $3}' | grep -v '^vocalip_' || true)
 [ -z "$others" ] || { echo "libvocalip.so exports more than the C API:" $others >&2; exit 1; }
