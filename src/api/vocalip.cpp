@@ -81,20 +81,19 @@ std::optional<std::string> transcript_of(const vocalip_params& params) {
   return std::string(params.text);
 }
 
-void check_fps(double fps) {
-  if (!(fps >= kMinFps && fps <= kMaxFps))
-    throw Error("fps " + std::to_string(fps) + " is out of range; give " + std::to_string(int(kMinFps)) + " to " +
+// The caller's parameters (null: the defaults), refused before any work where the fps or the lang is not one vocalip
+// takes.
+vocalip_params checked(const vocalip_params* params) {
+  const vocalip_params p = params ? *params : vocalip_default_params();
+  if (!(p.fps >= kMinFps && p.fps <= kMaxFps))
+    throw Error("fps " + std::to_string(p.fps) + " is out of range; give " + std::to_string(int(kMinFps)) + " to " +
                 std::to_string(int(kMaxFps)));
+  choose_language(lang_of(p), "");
+  return p;
 }
 
-const vocalip_params& params_or_default(const vocalip_params* params, vocalip_params& fallback) {
-  fallback = vocalip_default_params();
-  return params ? *params : fallback;
-}
-
+// params: checked.
 vocalip_animation* animate(vocalip_context* context, const Audio* audio, const vocalip_params& params) {
-  check_fps(params.fps);
-  choose_language(lang_of(params), "");  // an unknown lang is refused before any work
   Progress progress;
   if (params.progress)
     progress = [&params](double done) {
@@ -161,10 +160,8 @@ vocalip_params vocalip_default_params(void) { return {nullptr, "auto", 30.0, nul
 
 vocalip_animation* vocalip_animate_file(vocalip_context* context, const char* audio_path, const vocalip_params* params) {
   return guarded(context, static_cast<vocalip_animation*>(nullptr), [&] {
-    vocalip_params fallback;
-    const vocalip_params& p = params_or_default(params, fallback);
+    const vocalip_params p = checked(params);
     if (!audio_path) return animate(context, nullptr, p);
-    check_fps(p.fps);
     const Audio audio = load_audio(audio_path);
     vocalip_animation* result = animate(context, &audio, p);
     result->sound_file = std::filesystem::absolute(audio_path).string();
@@ -175,8 +172,7 @@ vocalip_animation* vocalip_animate_file(vocalip_context* context, const char* au
 vocalip_animation* vocalip_animate_samples(vocalip_context* context, const float* samples, size_t frames, int channels,
                                            int sample_rate, const vocalip_params* params) {
   return guarded(context, static_cast<vocalip_animation*>(nullptr), [&] {
-    vocalip_params fallback;
-    const vocalip_params& p = params_or_default(params, fallback);
+    const vocalip_params p = checked(params);
     if (!samples || frames == 0) throw Error("no samples: give at least 0.1 s of audio");
     if (channels < 1 || channels > 256) throw Error("channels must be 1 to 256, not " + std::to_string(channels));
     if (sample_rate < limits::kAudioMinRate || sample_rate > limits::kAudioMaxRate)
@@ -188,7 +184,6 @@ vocalip_animation* vocalip_animate_samples(vocalip_context* context, const float
     const auto bad = std::find_if(interleaved.begin(), interleaved.end(), [](float v) { return !std::isfinite(v); });
     if (bad != interleaved.end())
       throw Error("sample " + std::to_string(bad - interleaved.begin()) + " is not a finite number; give samples in [-1, 1]");
-    check_fps(p.fps);
     const Audio audio = to_mono_resampled(std::vector<float>(interleaved.begin(), interleaved.end()), channels, sample_rate);
     if (audio.duration() < 0.1) throw Error("the audio is shorter than 0.1 s; give at least 0.1 s");
     if (is_silent(audio)) throw Error("the audio is silent (peak below -80 dBFS); check the recording or its gain");
@@ -249,9 +244,7 @@ int vocalip_animation_save(vocalip_context* context, const vocalip_animation* an
 
 vocalip_stream* vocalip_stream_new(vocalip_context* context, const vocalip_params* params, double lookahead) {
   return guarded(context, static_cast<vocalip_stream*>(nullptr), [&]() -> vocalip_stream* {
-    vocalip_params fallback;
-    const vocalip_params& p = params_or_default(params, fallback);
-    check_fps(p.fps);
+    const vocalip_params p = checked(params);
     StreamOptions options;
     options.lookahead = lookahead;
     options.synthesis.fps = p.fps;
@@ -262,9 +255,7 @@ vocalip_stream* vocalip_stream_new(vocalip_context* context, const vocalip_param
       options.recognised_language = choose_language(lang, "");
       return new vocalip_stream{context, StreamingLipSync(model, options), std::make_unique<StreamWarnings>(options.aligner)};
     }
-    const Language language = choose_language(lang, *text);
-    const Transcript transcript =
-        language == Language::Japanese ? context->resources->japanese().read(*text) : context->resources->english().read(*text);
+    const Transcript transcript = context->resources->transcript(*text, choose_language(lang, *text));
     return new vocalip_stream{context, StreamingLipSync(model, transcript, options), nullptr};
   });
 }

@@ -67,6 +67,10 @@ const JapaneseFrontEnd& BatchResources::japanese() const {
   return *japanese_;
 }
 
+Transcript BatchResources::transcript(const std::string& text, Language language) const {
+  return language == Language::Japanese ? japanese().read(text) : english().read(text);
+}
+
 namespace {
 // posteriors: of English audio (synth/lip_regression.h), else null.
 Animation animation_of(Timeline timeline, double duration, double fps, const BatchResources& resources,
@@ -121,7 +125,7 @@ Animation animate_utterance(const Audio* audio, const std::optional<std::string>
   if (!transcript_text) throw Error("nothing to animate: give audio, a transcript, or both");
   const std::string& text = *transcript_text;
   const Language language = choose_language(lang, text);
-  Transcript transcript = language == Language::Japanese ? resources.japanese().read(text) : resources.english().read(text);
+  const Transcript transcript = resources.transcript(text, language);
   if (!audio) {
     Timeline timeline = timeline_from_text(text, transcript);
     const double duration = timeline.segments.back().end;

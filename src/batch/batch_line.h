@@ -37,6 +37,8 @@ class BatchResources {
   const EnglishFrontEnd& english() const;
   // Loaded on first use: a batch without Japanese never loads the MeCab dictionary. Thread-safe.
   const JapaneseFrontEnd& japanese() const;
+  // The text read by the front end of its language. Throws Error as the front ends do.
+  Transcript transcript(const std::string& text, Language language) const;
 
  private:
   const UnitModel& model_;

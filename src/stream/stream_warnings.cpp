@@ -12,10 +12,6 @@ namespace vocalip {
 
 StreamWarnings::StreamWarnings(AlignerOptions options) : options_(std::move(options)) {}
 
-StreamWarnings::~StreamWarnings() {
-  if (unsure_.valid()) unsure_.wait();
-}
-
 void StreamWarnings::check(std::vector<std::string>& out) {
   if (checked_) return;
   checked_ = true;

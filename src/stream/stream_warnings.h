@@ -20,10 +20,7 @@ inline constexpr double kStreamCheckSeconds = 3;
 
 class StreamWarnings {
  public:
-  explicit StreamWarnings(AlignerOptions options = {});
-  ~StreamWarnings();  // waits for a check still running
-  StreamWarnings(const StreamWarnings&) = delete;
-  StreamWarnings& operator=(const StreamWarnings&) = delete;
+  explicit StreamWarnings(AlignerOptions options = {});  // going away, it waits for a check still running (std::async)
 
   // The stream's next samples (16 kHz mono); returns the warnings (one line each) that became known.
   std::vector<std::string> push(std::span<const std::int16_t> samples);
